@@ -1,0 +1,7 @@
+#pragma once
+
+namespace rolypoly::printer {
+
+const char* library_name();
+
+}  // namespace rolypoly::printer

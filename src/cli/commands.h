@@ -1,0 +1,15 @@
+#pragma once
+// One file per subcommand; each adds itself to the application. The command's callback
+// stores its exit code in `exit_code`.
+
+#include <CLI/CLI.hpp>
+
+namespace rolypoly::cli {
+
+struct CommandContext {
+  int exit_code = 0;
+};
+
+void add_design_command(CLI::App& app, CommandContext& context);
+
+}  // namespace rolypoly::cli

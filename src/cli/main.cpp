@@ -1,0 +1,24 @@
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+
+#include "cli/commands.h"
+#include "cli/exit_codes.h"
+
+int main(int argc, char** argv) {
+  using namespace rolypoly::cli;
+  CLI::App app{"rolypoly: turn a closed mesh into a 3D-printable roly-poly toy that rights itself"};
+  app.set_version_flag("--version", std::string("rolypoly ") + ROLYPOLY_VERSION);
+  app.require_subcommand(1);
+  CommandContext context;
+  add_design_command(app, context);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitUsage;
+  }
+  return context.exit_code;
+}

@@ -1,0 +1,12 @@
+#pragma once
+// Model space is double millimetres, z up (DESIGN.md, "Parts and frame").
+
+#include <Eigen/Core>
+
+namespace rolypoly {
+
+using Vec3 = Eigen::Vector3d;
+using Vec2 = Eigen::Vector2d;
+using Mat3 = Eigen::Matrix3d;
+
+}  // namespace rolypoly

@@ -1,0 +1,32 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test binary; test files mirror src/ and printer/ and end in _test.cpp.
+file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+list(FILTER TEST_SOURCES EXCLUDE REGEX "/(bench|fuzz)/")
+file(GLOB TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_executable(rolypoly_tests ${TEST_SOURCES} ${TEST_SUPPORT})
+target_include_directories(rolypoly_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rolypoly_tests PRIVATE rolypoly_lib rolypoly_printer GTest::gtest GTest::gtest_main)
+target_compile_definitions(rolypoly_tests PRIVATE
+  ROLYPOLY_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  ROLYPOLY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ROLYPOLY_SHARED_MESHES_DIR="${PROJECT_SOURCE_DIR}/../shared/meshes"
+  ROLYPOLY_CLI_PATH="$<TARGET_FILE:rolypoly>")
+add_dependencies(rolypoly_tests rolypoly)
+# Integration tests shell out to the CLI, the slicers and pseudo-terminals: run them
+# one at a time per test (ctest -j still parallelises across tests).
+gtest_discover_tests(rolypoly_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+if(ROLYPOLY_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+  if(BENCH_SOURCES)
+    add_executable(rolypoly_bench ${BENCH_SOURCES})
+    target_include_directories(rolypoly_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(rolypoly_bench PRIVATE rolypoly_lib rolypoly_printer benchmark::benchmark)
+    target_compile_definitions(rolypoly_bench PRIVATE
+      ROLYPOLY_SHARED_MESHES_DIR="${PROJECT_SOURCE_DIR}/../shared/meshes"
+      ROLYPOLY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
+endif()
