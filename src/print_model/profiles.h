@@ -1,0 +1,80 @@
+#pragma once
+// The print model's data (profiles/ folder): materials, printers, print settings and
+// measured-density curves. Every profile is a small JSON file with a "kind" field.
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "core/result.h"
+
+namespace rolypoly::print_model {
+
+struct Material {
+  std::string id;  // file stem, e.g. "pla"
+  std::string name;
+  double density_g_cm3 = 0.0;
+};
+
+struct PrinterProfile {
+  std::string id;
+  std::string name;
+  double bed_x_mm = 0.0;
+  double bed_y_mm = 0.0;
+  double max_height_mm = 0.0;
+  double nozzle_mm = 0.4;
+};
+
+struct PrintProfile {
+  std::string id;
+  std::string name;
+  double nozzle_mm = 0.4;
+  double line_width_mm = 0.45;
+  double layer_height_mm = 0.2;
+  int perimeters = 2;
+  int top_layers = 5;
+  int bottom_layers = 4;
+  std::string infill_pattern = "gyroid";
+
+  // The solid shell the slicer lays around sparse infill.
+  double wall_thickness_mm() const { return perimeters * line_width_mm; }
+  double top_thickness_mm() const { return top_layers * layer_height_mm; }
+  double bottom_thickness_mm() const { return bottom_layers * layer_height_mm; }
+};
+
+// Nominal infill % → real volume fraction, piecewise linear through measured points.
+struct DensityProfile {
+  std::string id;
+  std::string name;
+  bool measured = false;  // false: the nominal mapping, to be labelled "unmeasured"
+  std::string slicer;
+  std::string pattern;
+  std::vector<std::pair<double, double>> points;  // (nominal %, fraction), increasing
+
+  double fraction_for_nominal(double nominal_percent) const;
+  // Inverse of fraction_for_nominal; clamps to the measured range.
+  double nominal_for_fraction(double fraction) const;
+};
+
+// Parsers take the text and a name for messages; loaders read a file.
+Result<Material> parse_material(std::string_view json, std::string_view name);
+Result<PrinterProfile> parse_printer(std::string_view json, std::string_view name);
+Result<PrintProfile> parse_print(std::string_view json, std::string_view name);
+Result<DensityProfile> parse_density(std::string_view json, std::string_view name);
+
+Result<Material> load_material(const std::filesystem::path& file);
+Result<PrinterProfile> load_printer(const std::filesystem::path& file);
+Result<PrintProfile> load_print(const std::filesystem::path& file);
+Result<DensityProfile> load_density(const std::filesystem::path& file);
+
+// Finds `<dir>/<kind_folder>/<id>.json`, or `id` itself when it names an existing file.
+Result<std::filesystem::path> find_profile(const std::filesystem::path& profiles_dir,
+                                           std::string_view kind_folder, std::string_view id);
+
+// Ids available in a profile folder (file stems), sorted.
+std::vector<std::string> list_profiles(const std::filesystem::path& profiles_dir,
+                                       std::string_view kind_folder);
+
+}  // namespace rolypoly::print_model
