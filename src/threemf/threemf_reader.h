@@ -1,0 +1,40 @@
+#pragma once
+// Reading the core model of a 3MF file: every object of every build item, with the item's
+// transform applied and components resolved (also across model parts of the production
+// extension, `p:path`), in millimetres (the model's unit is converted: micron,
+// millimeter, centimeter, inch, foot, meter). The model part is found through
+// `_rels/.rels`, falling back to `3D/3dmodel.model` and then to any `.model` part.
+// Mirroring transforms (negative determinant) reverse the triangles, so that the mesh
+// stays oriented outwards. Materials, colours and metadata are ignored; a model that
+// requires an extension which changes geometry (beam lattice, slices, secure content)
+// is refused with kUnsupported.
+//
+// Safe for untrusted archives: entries are decompressed with size and ratio limits
+// (zip_archive.h), entry names with ".." or absolute paths are refused, component
+// nesting is limited in depth and in total expansions, and ReadLimits bound vertices and
+// triangles. Errors are placed as "toy.3mf: 3D/3dmodel.model: line 5".
+
+#include <filesystem>
+#include <string_view>
+#include <vector>
+
+#include "core/result.h"
+#include "mesh/read_limits.h"
+#include "mesh/triangle_mesh.h"
+#include "threemf/build_object.h"
+
+namespace rolypoly::threemf {
+
+// All build items in one mesh.
+Result<mesh::TriangleMesh> read_3mf(const std::filesystem::path& path,
+                                    const mesh::ReadLimits& limits = {});
+Result<mesh::TriangleMesh> read_3mf_from_memory(std::string_view bytes,
+                                                std::string_view name_for_errors,
+                                                const mesh::ReadLimits& limits = {});
+
+// One BuildObject a build item, named after its object (or "object <id>").
+Result<std::vector<BuildObject>> read_3mf_objects(std::string_view bytes,
+                                                  std::string_view name_for_errors,
+                                                  const mesh::ReadLimits& limits = {});
+
+}  // namespace rolypoly::threemf
