@@ -11,5 +11,6 @@ struct CommandContext {
 };
 
 void add_design_command(CLI::App& app, CommandContext& context);
+void add_gcode_stats_command(CLI::App& app, CommandContext& context);
 
 }  // namespace rolypoly::cli

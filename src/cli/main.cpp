@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   CommandContext context;
   add_design_command(app, context);
+  add_gcode_stats_command(app, context);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,264 @@
+#include "gcode/gcode_line.h"
+
+#include <fast_float/fast_float.h>
+
+namespace rolypoly::gcode {
+namespace {
+
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+bool is_digit(char c) { return c >= '0' && c <= '9'; }
+bool is_upper(char c) { return c >= 'A' && c <= 'Z'; }
+bool is_lower(char c) { return c >= 'a' && c <= 'z'; }
+bool is_letter(char c) { return is_upper(c) || is_lower(c); }
+char to_upper(char c) { return is_lower(c) ? static_cast<char>(c - 'a' + 'A') : c; }
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
+  while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
+  return s;
+}
+
+// Commands whose argument is free text (Marlin): select/write/delete files, messages.
+bool takes_text(char letter, int number) {
+  if (letter != 'M') return false;
+  switch (number) {
+    case 23: case 28: case 30: case 32: case 33: case 117: case 118: case 928: return true;
+    default: return false;
+  }
+}
+
+// Values beyond this are not G-code a printer could execute; refusing them keeps every
+// later sum finite.
+constexpr double kMaxMagnitude = 1e12;
+
+struct Parser {
+  std::string_view s;
+  std::size_t i = 0;
+  GcodeLine out;
+
+  GcodeLine fail(const char* message, std::size_t at) {
+    out.kind = LineKind::kError;
+    out.error = message;
+    out.error_column = at + 1;
+    return out;
+  }
+
+  void skip_spaces() {
+    while (i < s.size()) {
+      if (is_space(s[i])) {
+        ++i;
+      } else if (s[i] == '(') {  // (parenthesised comment)
+        while (i < s.size() && s[i] != ')') ++i;
+        if (i < s.size()) ++i;
+      } else {
+        break;
+      }
+    }
+  }
+
+  // [+-]? digits [. digits] with at least one digit; no exponent.
+  bool number(double& value) {
+    const std::size_t start = i;
+    bool negative = false;
+    if (i < s.size() && (s[i] == '+' || s[i] == '-')) {
+      negative = s[i] == '-';
+      ++i;
+    }
+    const std::size_t digits_start = i;
+    std::size_t digits = 0;
+    while (i < s.size() && is_digit(s[i])) ++i, ++digits;
+    if (i < s.size() && s[i] == '.') {
+      ++i;
+      while (i < s.size() && is_digit(s[i])) ++i, ++digits;
+    }
+    if (digits == 0) {
+      i = start;
+      return false;
+    }
+    double v = 0.0;
+    const auto r = fast_float::from_chars(s.data() + digits_start, s.data() + i, v,
+                                          fast_float::chars_format::fixed);
+    if (r.ptr != s.data() + i || !(v <= kMaxMagnitude)) {
+      i = start;
+      return false;
+    }
+    value = negative ? -v : v;
+    return true;
+  }
+
+  bool unsigned_integer(std::int64_t& value) {
+    const std::size_t start = i;
+    value = 0;
+    while (i < s.size() && is_digit(s[i])) {
+      if (value > 100'000'000'000'000LL) return false;
+      value = value * 10 + (s[i] - '0');
+      ++i;
+    }
+    return i > start;
+  }
+
+  // Where the command part ends: the first ';' outside a quoted string. Also finds the
+  // checksum '*' (the last one outside quotes, followed by digits and spaces only).
+  std::size_t command_end(std::size_t& star) const {
+    bool quoted = false;
+    star = std::string_view::npos;
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      const char c = s[k];
+      if (c == '"') quoted = !quoted;
+      if (quoted) continue;
+      if (c == ';') return k;
+      if (c == '*') star = k;
+    }
+    return s.size();
+  }
+
+  GcodeLine parse() {
+    // A trailing '\r' (CRLF files) is not part of the line.
+    while (!s.empty() && (s.back() == '\r' || s.back() == '\n')) s.remove_suffix(1);
+
+    std::size_t star = std::string_view::npos;
+    const std::size_t end = command_end(star);
+    if (end < s.size()) out.comment = trim(s.substr(end + 1));
+
+    std::size_t body_end = end;
+    if (star != std::string_view::npos && star < end) {
+      std::size_t k = star + 1;
+      int sum = 0;
+      std::size_t digits = 0;
+      while (k < end && is_digit(s[k]) && digits < 4) sum = sum * 10 + (s[k] - '0'), ++k, ++digits;
+      std::size_t rest = k;
+      while (rest < end && is_space(s[rest])) ++rest;
+      if (digits > 0 && rest == end) {
+        unsigned char x = 0;
+        for (std::size_t b = 0; b < star; ++b) x ^= static_cast<unsigned char>(s[b]);
+        out.checksum = sum;
+        out.checksum_ok = x == sum;
+        body_end = star;
+      }
+    }
+    s = s.substr(0, body_end);
+
+    skip_spaces();
+    if (i >= s.size()) return out;  // empty or comment only
+
+    // Optional line number of the serial protocol.
+    if ((s[i] == 'N' || s[i] == 'n') && i + 1 < s.size() && is_digit(s[i + 1])) {
+      ++i;
+      std::int64_t n = 0;
+      if (!unsigned_integer(n)) return fail("line number too large", i);
+      out.line_number = n;
+      skip_spaces();
+      if (i >= s.size()) return out;
+    }
+
+    const std::size_t word_start = i;
+    const char c = s[i];
+    if (!is_letter(c)) {
+      if (static_cast<unsigned char>(c) >= 0x80 || static_cast<unsigned char>(c) < 0x20) {
+        return fail("not G-code text (binary or non-ASCII byte)", i);
+      }
+      return fail("expected a command such as G1 or M104", i);
+    }
+    if (i + 1 < s.size() && is_digit(s[i + 1])) return command(word_start);
+    return extended(word_start);
+  }
+
+  GcodeLine command(std::size_t word_start) {
+    out.kind = LineKind::kCommand;
+    out.letter = to_upper(s[i]);
+    ++i;
+    std::int64_t n = 0;
+    if (!unsigned_integer(n) || n > 100000) return fail("command number out of range", word_start);
+    out.number = static_cast<int>(n);
+    if (i < s.size() && s[i] == '.' && i + 1 < s.size() && is_digit(s[i + 1])) {
+      ++i;
+      std::int64_t sub = 0;
+      if (!unsigned_integer(sub) || sub > 100000) return fail("subcode out of range", i);
+      out.subcode = static_cast<int>(sub);
+    }
+    if (i < s.size() && !is_space(s[i]) && !is_letter(s[i]) && s[i] != '(') {
+      return fail("unexpected character after the command number", i);
+    }
+    if (takes_text(out.letter, out.number)) {
+      out.text = trim(s.substr(i));
+      return out;
+    }
+    return parameters();
+  }
+
+  GcodeLine parameters() {
+    for (;;) {
+      skip_spaces();
+      if (i >= s.size()) return out;
+      const char c = s[i];
+      if (!is_letter(c)) {
+        if (static_cast<unsigned char>(c) >= 0x80 || static_cast<unsigned char>(c) < 0x20) {
+          return fail("not G-code text (binary or non-ASCII byte)", i);
+        }
+        return fail("expected a parameter letter", i);
+      }
+      const unsigned bit = static_cast<unsigned>(to_upper(c) - 'A');
+      ++i;
+      out.present |= 1u << bit;
+      if (i < s.size() && s[i] == '"') {  // quoted string, "" is an escaped quote
+        ++i;
+        for (;;) {
+          if (i >= s.size()) return fail("unterminated string", i);
+          if (s[i] == '"') {
+            if (i + 1 < s.size() && s[i + 1] == '"') {
+              i += 2;
+              continue;
+            }
+            ++i;
+            break;
+          }
+          ++i;
+        }
+        continue;
+      }
+      const std::size_t value_start = i;
+      double v = 0.0;
+      if (number(v)) {
+        out.numeric |= 1u << bit;
+        out.values[bit] = v;
+        if (i < s.size() && !is_space(s[i]) && !is_letter(s[i]) && s[i] != '(') {
+          return fail("malformed number", value_start);
+        }
+      } else if (i < s.size() && !is_space(s[i]) && !is_letter(s[i]) && s[i] != '(') {
+        return fail("malformed number", value_start);
+      }
+    }
+  }
+
+  // Klipper-style: an upper-case word of letters, digits and '_' (START_PRINT, SET_FAN).
+  GcodeLine extended(std::size_t word_start) {
+    std::size_t k = i;
+    bool has_lower = false;
+    while (k < s.size() && (is_letter(s[k]) || is_digit(s[k]) || s[k] == '_')) {
+      has_lower = has_lower || is_lower(s[k]);
+      ++k;
+    }
+    if (has_lower || k - word_start < 2 || (k < s.size() && !is_space(s[k]))) {
+      return fail("expected a command such as G1 or M104", word_start);
+    }
+    out.kind = LineKind::kExtended;
+    out.name = s.substr(word_start, k - word_start);
+    out.text = trim(s.substr(k));
+    for (char t : out.text) {
+      if (static_cast<unsigned char>(t) < 0x20 && !is_space(t)) {
+        return fail("not G-code text (binary or non-ASCII byte)", k);
+      }
+    }
+    return out;
+  }
+};
+
+}  // namespace
+
+GcodeLine parse_gcode_line(std::string_view text) {
+  Parser p;
+  p.s = text;
+  return p.parse();
+}
+
+}  // namespace rolypoly::gcode
