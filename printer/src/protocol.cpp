@@ -451,6 +451,7 @@ void Protocol::tick(TimeMs now) {
       ++probes_in_a_row_;
       ++counters_.probes;
       last_progress_ = now;
+      stale_budget_ = 0;  // after this long, no echo of an old request is still on the way
       if (!config_.asks_resend) {
         // The firmware dropped the line without a word: send it again.
         cursor_ = acked_;

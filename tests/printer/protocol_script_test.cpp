@@ -315,7 +315,7 @@ TEST_P(ProtocolConversation, ReplaysExactly) {
   EXPECT_TRUE(rolypoly::printer::testing::run_conversation(GetParam()));
 }
 
-INSTANTIATE_TEST_SUITE_P(Scripts, ProtocolConversation, ::testing::ValuesIn(conversation_files()),
+INSTANTIATE_TEST_SUITE_P(ProtocolScripts, ProtocolConversation, ::testing::ValuesIn(conversation_files()),
                          [](const ::testing::TestParamInfo<std::string>& info) {
                            std::string name = std::filesystem::path(info.param).stem().string();
                            for (char& c : name) {
