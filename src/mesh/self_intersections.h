@@ -1,0 +1,33 @@
+#pragma once
+// Exact-predicate geometry for validation (validate.h). This is the only translation unit
+// that instantiates CGAL templates: the rest of the library sees plain functions.
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "core/progress.h"
+#include "core/vec.h"
+#include "mesh/triangle_mesh.h"
+
+namespace rolypoly::mesh {
+
+// Exactly: whether the three points lie on one line (the triangle has no area).
+bool are_collinear(const Vec3& p, const Vec3& q, const Vec3& r);
+
+struct SelfIntersections {
+  std::size_t pairs = 0;  // intersecting triangle pairs
+  // The lexicographically smallest pairs (first < second), at most kKeptPairs of them.
+  static constexpr std::size_t kKeptPairs = 8;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> first_pairs;
+};
+
+// Pairs of triangles that intersect other than where they are adjacent: triangles that
+// share a vertex may only meet there, triangles that share an edge only along it (so two
+// that fold onto each other across their edge, coplanar, intersect). Exact predicates
+// (CGAL's Epick kernel); candidates from box_self_intersection_d.
+// Precondition: no triangle is degenerate (repeated index or collinear corners).
+SelfIntersections find_self_intersections(const std::vector<Vec3>& vertices,
+                                          const std::vector<Triangle>& triangles);
+
+}  // namespace rolypoly::mesh

@@ -1,0 +1,404 @@
+#include "mesh/validate.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+
+#include "mesh/clean_triangles.h"
+#include "mesh/orient.h"
+#include "mesh/self_intersections.h"
+#include "mesh/topology.h"
+#include "mesh/weld.h"
+
+namespace rolypoly::mesh {
+namespace {
+
+constexpr std::size_t kPlacesShown = 3;
+constexpr const char* kEditors = "in a mesh editor such as Blender's 3D-Print toolbox or MeshLab";
+
+// "12, 40, 77 and 9 more": the first of `total` indices.
+std::string list_indices(const std::vector<std::uint32_t>& ids, std::size_t total) {
+  std::string s;
+  std::size_t shown = 0;
+  for (; shown < ids.size() && shown < kPlacesShown; ++shown)
+    s += fmt::format("{}{}", shown ? ", " : "", ids[shown]);
+  if (total > shown) s += fmt::format(" and {} more", total - shown);
+  return s;
+}
+
+std::string list_indices(const std::vector<std::uint32_t>& ids) {
+  return list_indices(ids, ids.size());
+}
+
+std::string plural(std::size_t n, const char* one, const char* many) {
+  return fmt::format("{} {}", n, n == 1 ? one : many);
+}
+
+// Positions in mm with enough decimals to tell vertices of this model apart.
+class PositionFormat {
+ public:
+  explicit PositionFormat(double extent_mm) {
+    const double resolution = extent_mm / 100.0;
+    decimals_ = resolution > 0 && std::isfinite(resolution)
+                    ? std::clamp(static_cast<int>(std::ceil(-std::log10(resolution))), 2, 9)
+                    : 2;
+  }
+  std::string point(const Vec3& p) const {
+    return fmt::format("({:.{}f}, {:.{}f}, {:.{}f})", p.x(), decimals_, p.y(), decimals_, p.z(),
+                       decimals_);
+  }
+
+ private:
+  int decimals_ = 2;
+};
+
+std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
+  if (a > b) std::swap(a, b);
+  return std::uint64_t{a} << 32 | b;
+}
+
+std::vector<std::uint64_t> edge_keys(const std::vector<EdgeRef>& edges,
+                                     const std::vector<Triangle>& triangles) {
+  std::vector<std::uint64_t> keys;
+  keys.reserve(edges.size());
+  for (const EdgeRef& e : edges) {
+    const Triangle& t = triangles[e.triangle];
+    keys.push_back(edge_key(t[e.edge], t[(e.edge + 1) % 3]));
+  }
+  std::sort(keys.begin(), keys.end());
+  return keys;
+}
+
+template <class T>
+std::vector<T> minus(const std::vector<T>& a, const std::vector<T>& b) {
+  std::vector<T> out;
+  std::set_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out));
+  return out;
+}
+
+std::string list_edges(const std::vector<std::uint64_t>& keys, const std::vector<Vec3>& v,
+                       const PositionFormat& fmt_pos) {
+  std::string s = keys.size() == 1 ? "edge " : "edges ";
+  for (std::size_t i = 0; i < keys.size() && i < kPlacesShown; ++i)
+    s += fmt::format("{}{}-{}", i ? ", " : "", fmt_pos.point(v[keys[i] >> 32]),
+                     fmt_pos.point(v[keys[i] & 0xffffffffu]));
+  if (keys.size() > kPlacesShown) s += fmt::format(" and {} more", keys.size() - kPlacesShown);
+  return s;
+}
+
+std::string list_vertices(const std::vector<std::uint32_t>& ids, const std::vector<Vec3>& v,
+                          const PositionFormat& fmt_pos) {
+  std::string s = ids.size() == 1 ? "vertex at " : "vertices at ";
+  for (std::size_t i = 0; i < ids.size() && i < kPlacesShown; ++i)
+    s += fmt::format("{}{}", i ? ", " : "", fmt_pos.point(v[ids[i]]));
+  if (ids.size() > kPlacesShown) s += fmt::format(" and {} more", ids.size() - kPlacesShown);
+  return s;
+}
+
+std::string list_triangles(const std::vector<std::uint32_t>& input_ids) {
+  return (input_ids.size() == 1 ? "triangle " : "triangles ") + list_indices(input_ids);
+}
+
+// Kept items are in output numbering: translate to input triangle indices, ascending.
+std::vector<std::uint32_t> to_input(const std::vector<std::uint32_t>& ids,
+                                    const std::vector<std::uint32_t>& input_of) {
+  std::vector<std::uint32_t> out;
+  out.reserve(ids.size());
+  for (const std::uint32_t t : ids) out.push_back(input_of[t]);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+void add_split(ValidationReport& r, DefectKind kind, std::size_t fixed, std::string fixed_where,
+               std::size_t left, std::string left_where) {
+  if (fixed > 0) r.defects.push_back({kind, fixed, std::move(fixed_where), true});
+  if (left > 0) r.defects.push_back({kind, left, std::move(left_where), false});
+}
+
+// Joins phrases as "a, b and c".
+std::string join_and(const std::vector<std::string>& parts) {
+  std::string s;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (i > 0) s += i + 1 == parts.size() ? " and " : ", ";
+    s += parts[i];
+  }
+  return s;
+}
+
+}  // namespace
+
+const char* to_string(DefectKind kind) {
+  switch (kind) {
+    case DefectKind::kNonFinite: return "non-finite or missing vertex";
+    case DefectKind::kDuplicateVertices: return "duplicate vertices";
+    case DefectKind::kDegenerateTriangle: return "degenerate triangle";
+    case DefectKind::kDuplicateTriangle: return "duplicate triangle";
+    case DefectKind::kOpenBoundary: return "open boundary";
+    case DefectKind::kNonManifoldEdge: return "non-manifold edge";
+    case DefectKind::kNonManifoldVertex: return "non-manifold vertex";
+    case DefectKind::kInconsistentOrientation: return "inconsistent orientation";
+    case DefectKind::kInverted: return "inverted";
+    case DefectKind::kSelfIntersection: return "self-intersection";
+    case DefectKind::kSeveralShells: return "several shells";
+  }
+  return "unknown defect";
+}
+
+std::size_t ValidationReport::count(DefectKind kind) const {
+  std::size_t n = 0;
+  for (const Defect& d : defects)
+    if (d.kind == kind) n += d.count;
+  return n;
+}
+
+bool ValidationReport::has_unrepaired(DefectKind kind) const {
+  return std::any_of(defects.begin(), defects.end(),
+                     [kind](const Defect& d) { return d.kind == kind && !d.repaired; });
+}
+
+ValidatedMesh validate_and_repair(TriangleMesh soup, const ValidationOptions& options,
+                                  const ProgressFn& progress) {
+  ValidatedMesh result;
+  ValidationReport& r = result.report;
+  r.input_triangles = soup.triangles.size();
+  report_progress(progress, "validating", 0.0);
+
+  // 1. Triangles must index existing, finite vertices.
+  const std::size_t nv = soup.vertices.size();
+  std::vector<std::uint8_t> finite(nv);
+  for (std::size_t v = 0; v < nv; ++v) finite[v] = soup.vertices[v].allFinite();
+  std::vector<std::uint8_t> use(soup.triangles.size(), 1);
+  std::vector<std::uint32_t> bad;
+  for (std::uint32_t t = 0; t < soup.triangles.size(); ++t) {
+    for (const std::uint32_t v : soup.triangles[t])
+      if (v >= nv || !finite[v]) use[t] = 0;
+    if (!use[t]) bad.push_back(t);
+  }
+  if (!bad.empty()) {
+    r.defects.push_back({DefectKind::kNonFinite, bad.size(), list_triangles(bad), true});
+    r.repairs.push_back(fmt::format("removed {} with non-finite or missing vertices",
+                                    plural(bad.size(), "triangle", "triangles")));
+  }
+
+  // 2. Weld.
+  WeldResult weld = weld_vertices(soup.vertices, soup.triangles, use, options.weld_tolerance_mm);
+  if (weld.merged() > 0) {
+    std::vector<std::uint32_t> merged;  // soup vertices that joined an earlier one
+    std::vector<std::uint8_t> seen(weld.vertices.size(), 0);
+    for (std::uint32_t v = 0; v < nv && merged.size() < kPlacesShown; ++v) {
+      const std::uint32_t w = weld.remap[v];
+      if (w == kNoVertex) continue;
+      if (seen[w]) merged.push_back(v);
+      seen[w] = 1;
+    }
+    const std::string where = (weld.merged() == 1 ? "vertex " : "vertices ") +
+                              list_indices(merged, weld.merged()) + " of the input";
+    r.defects.push_back({DefectKind::kDuplicateVertices, weld.merged(), where, true});
+    r.repairs.push_back(
+        fmt::format("welded {}", plural(weld.merged(), "duplicate vertex", "duplicate vertices")));
+  }
+  std::vector<Triangle> welded;  // every used triangle, in welded numbering
+  std::vector<std::uint32_t> welded_input;
+  welded.reserve(soup.triangles.size());
+  for (std::uint32_t t = 0; t < soup.triangles.size(); ++t) {
+    if (!use[t]) continue;
+    const Triangle& s = soup.triangles[t];
+    welded.push_back({weld.remap[s[0]], weld.remap[s[1]], weld.remap[s[2]]});
+    welded_input.push_back(t);
+  }
+  soup = TriangleMesh{};  // release the soup's memory
+  const std::vector<Vec3>& vertices = weld.vertices;
+  double extent = 0.0;
+  if (!vertices.empty()) {
+    Vec3 lo = vertices[0], hi = vertices[0];
+    for (const Vec3& p : vertices) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    extent = (hi - lo).maxCoeff();
+  }
+  const PositionFormat pos_format(extent);
+  report_progress(progress, "validating", 0.15);
+
+  // 3. Drop degenerate and coincident triangles.
+  const std::vector<std::uint8_t> all(welded.size(), 1);
+  const CleanedTriangles cleaned = clean_triangles(vertices, welded, all);
+  if (!cleaned.degenerate.empty()) {
+    const auto ids = to_input(cleaned.degenerate, welded_input);
+    r.defects.push_back({DefectKind::kDegenerateTriangle, ids.size(), list_triangles(ids), true});
+    r.repairs.push_back(fmt::format("removed {}", plural(ids.size(), "degenerate triangle",
+                                                         "degenerate triangles")));
+  }
+  if (!cleaned.duplicate.empty()) {
+    const auto ids = to_input(cleaned.duplicate, welded_input);
+    r.defects.push_back({DefectKind::kDuplicateTriangle, ids.size(), list_triangles(ids), true});
+    r.repairs.push_back(fmt::format("removed {}", plural(cleaned.removed_duplicates,
+                                                         "duplicate triangle", "duplicate triangles")));
+  }
+  std::vector<Triangle> triangles;
+  std::vector<std::uint32_t> input_of;  // output triangle → input triangle
+  for (std::uint32_t t = 0; t < welded.size(); ++t) {
+    if (!cleaned.keep[t]) continue;
+    triangles.push_back(welded[t]);
+    input_of.push_back(welded_input[t]);
+  }
+  report_progress(progress, "validating", 0.25);
+
+  // 4. Topology, counted before the triangle repairs (what the input has) and after them
+  // (what is left).
+  const MeshTopology topo = analyse_topology(vertices.size(), triangles);
+  const bool removed_any = triangles.size() != welded.size();
+  std::size_t input_parts = topo.parts;
+  {
+    const MeshTopology before =
+        removed_any ? analyse_topology(vertices.size(), welded) : MeshTopology{};
+    const std::vector<Triangle>& before_triangles = removed_any ? welded : triangles;
+    const MeshTopology& b = removed_any ? before : topo;
+    input_parts = b.parts;
+
+    const auto open_after = edge_keys(topo.boundary_edges, triangles);
+    const auto open_fixed = minus(edge_keys(b.boundary_edges, before_triangles), open_after);
+    add_split(r, DefectKind::kOpenBoundary, open_fixed.size(),
+              list_edges(open_fixed, vertices, pos_format), open_after.size(),
+              list_edges(open_after, vertices, pos_format));
+
+    const auto nm_after = edge_keys(topo.nonmanifold_edges, triangles);
+    const auto nm_fixed = minus(edge_keys(b.nonmanifold_edges, before_triangles), nm_after);
+    add_split(r, DefectKind::kNonManifoldEdge, nm_fixed.size(),
+              list_edges(nm_fixed, vertices, pos_format), nm_after.size(),
+              list_edges(nm_after, vertices, pos_format));
+
+    const auto nmv_fixed = minus(b.nonmanifold_vertices, topo.nonmanifold_vertices);
+    add_split(r, DefectKind::kNonManifoldVertex, nmv_fixed.size(),
+              list_vertices(nmv_fixed, vertices, pos_format), topo.nonmanifold_vertices.size(),
+              list_vertices(topo.nonmanifold_vertices, vertices, pos_format));
+  }
+  report_progress(progress, "validating", 0.4);
+
+  // 5. Orientation and shells.
+  const OrientationResult orient = orient_shells(vertices, triangles, topo);
+  if (!orient.reoriented.empty()) {
+    const auto ids = to_input(orient.reoriented, input_of);
+    r.defects.push_back(
+        {DefectKind::kInconsistentOrientation, ids.size(), list_triangles(ids), true});
+    r.repairs.push_back(
+        fmt::format("reoriented {}", plural(ids.size(), "triangle", "triangles")));
+  }
+  if (orient.conflicting_edges > 0) {
+    const auto ids = to_input(orient.conflict_triangles, input_of);
+    r.defects.push_back({DefectKind::kInconsistentOrientation, orient.conflicting_edges,
+                         "non-orientable at " + list_triangles(ids), false});
+  }
+  if (!orient.inverted.empty()) {
+    std::vector<std::uint32_t> sizes;
+    for (const std::uint32_t s : orient.inverted) sizes.push_back(orient.shells.size[s]);
+    std::string where = orient.inverted.size() == 1
+                            ? fmt::format("shell of {} triangles", sizes[0])
+                            : fmt::format("shells of {} triangles", list_indices(sizes));
+    r.defects.push_back({DefectKind::kInverted, orient.inverted.size(), where, true});
+    r.repairs.push_back(
+        fmt::format("flipped {}", plural(orient.inverted.size(), "inverted shell", "inverted shells")));
+  }
+  // Shells as the user sees them: triangles joined through edges, manifold or not. The
+  // input's count leaves out triangles without area; when the repairs leave one shell, the
+  // others were made of removed triangles (a back-to-back pair, say).
+  r.shells = topo.parts;
+  if (input_parts > 1 || r.shells > 1) {
+    std::vector<std::uint32_t> sizes(r.shells, 0);
+    for (const std::uint32_t p : topo.part_of) ++sizes[p];
+    std::sort(sizes.begin(), sizes.end(), std::greater<>());
+    const bool merged = r.shells <= 1;
+    std::string where = merged ? fmt::format("{} left after removing triangles", plural(r.shells, "shell", "shells"))
+                               : fmt::format("shells of {} triangles", list_indices(sizes));
+    r.defects.push_back({DefectKind::kSeveralShells, input_parts > 1 ? input_parts : r.shells,
+                         where, merged});
+  }
+  report_progress(progress, "validating", 0.5);
+
+  // 6. Self-intersections of what is left.
+  SelfIntersections crossings;
+  if (options.check_self_intersections && cleaned.coincident_pairs > 0) {
+    std::string where = "coincident triangles ";
+    for (std::size_t i = 0; i < cleaned.first_coincident.size() && i < kPlacesShown; ++i)
+      where += fmt::format("{}({}, {})", i ? ", " : "", welded_input[cleaned.first_coincident[i].first],
+                           welded_input[cleaned.first_coincident[i].second]);
+    if (cleaned.coincident_pairs > kPlacesShown)
+      where += fmt::format(" and {} more", cleaned.coincident_pairs - kPlacesShown);
+    r.defects.push_back({DefectKind::kSelfIntersection, cleaned.coincident_pairs, where, true});
+  }
+  if (options.check_self_intersections && !triangles.empty()) {
+    crossings = find_self_intersections(vertices, triangles);
+    if (crossings.pairs > 0) {
+      std::string where = crossings.pairs == 1 ? "triangles " : "triangle pairs ";
+      for (std::size_t i = 0; i < crossings.first_pairs.size() && i < kPlacesShown; ++i) {
+        const std::uint32_t x = input_of[crossings.first_pairs[i].first];
+        const std::uint32_t y = input_of[crossings.first_pairs[i].second];
+        const std::uint32_t a = std::min(x, y), b = std::max(x, y);
+        where += fmt::format("{}({}, {})", i ? ", " : "", a, b);
+      }
+      if (crossings.pairs > kPlacesShown)
+        where += fmt::format(" and {} more", crossings.pairs - kPlacesShown);
+      r.defects.push_back({DefectKind::kSelfIntersection, crossings.pairs, where, false});
+    }
+  }
+  report_progress(progress, "validating", 0.95);
+
+  // 7. The output keeps only referenced vertices, in order of first use.
+  std::vector<std::uint32_t> out_index(vertices.size(), kNoVertex);
+  TriangleMesh& out = result.mesh;
+  out.triangles.reserve(triangles.size());
+  for (Triangle t : triangles) {
+    for (std::uint32_t& v : t) {
+      if (out_index[v] == kNoVertex) {
+        out_index[v] = static_cast<std::uint32_t>(out.vertices.size());
+        out.vertices.push_back(vertices[v]);
+      }
+      v = out_index[v];
+    }
+    out.triangles.push_back(t);
+  }
+  const std::size_t unused = weld.vertices.size() - out.vertices.size();
+  if (unused > 0)
+    r.repairs.push_back(
+        fmt::format("dropped {} no longer used", plural(unused, "vertex", "vertices")));
+  r.output_triangles = out.triangles.size();
+  r.output_vertices = out.vertices.size();
+
+  // 8. Verdict.
+  std::vector<std::string> fixes;
+  if (topo.boundary_edges.size() > 0)
+    fixes.push_back(fmt::format("close the {} (holes)",
+                                plural(topo.boundary_edges.size(), "boundary edge", "boundary edges")));
+  if (topo.nonmanifold_edges.size() > 0)
+    fixes.push_back(fmt::format(
+        "remove the fins or inner walls at {} (more than two triangles on an edge)",
+        plural(topo.nonmanifold_edges.size(), "non-manifold edge", "non-manifold edges")));
+  if (topo.nonmanifold_vertices.size() > 0)
+    fixes.push_back(fmt::format("separate or join the surfaces that touch at {}",
+                                plural(topo.nonmanifold_vertices.size(), "non-manifold vertex",
+                                       "non-manifold vertices")));
+  if (orient.conflicting_edges > 0)
+    fixes.push_back(fmt::format("rebuild the non-orientable part ({} where the surface turns over)",
+                                plural(orient.conflicting_edges, "edge", "edges")));
+  if (crossings.pairs > 0)
+    fixes.push_back(fmt::format(
+        "merge the intersecting parts with a boolean union or remesh them ({} intersect)",
+        plural(crossings.pairs, "triangle pair", "triangle pairs")));
+  if (out.triangles.empty()) {
+    r.reason = r.input_triangles == 0
+                   ? "The mesh has no triangles; export the model again with its faces."
+                   : "No usable triangle is left after removing the degenerate, duplicate and "
+                     "non-finite ones; export the model again from its source.";
+  } else if (!fixes.empty()) {
+    r.reason = "The mesh is not a closed solid; " + join_and(fixes) + " " + kEditors + ".";
+  } else {
+    r.is_solid = true;
+  }
+  report_progress(progress, "validating", 1.0);
+  return result;
+}
+
+}  // namespace rolypoly::mesh

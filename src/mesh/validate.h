@@ -1,0 +1,99 @@
+#pragma once
+// Validation and safe repair of a triangle soup into a closed solid.
+//
+// Safe repairs only change how the surface is described, never its shape: welding
+// vertices at the same position, dropping triangles without area, dropping coincident
+// copies of a triangle, reorienting triangles so that every shell is consistently oriented
+// and encloses positive volume. Holes, non-manifold edges and self-intersections change the
+// shape to fix; they are reported, with what the user can do, and make `is_solid` false.
+//
+// Safe for untrusted input: any soup (empty, NaN or infinite coordinates, out-of-range
+// indices) gives a report, never undefined behaviour.
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "core/progress.h"
+#include "mesh/triangle_mesh.h"
+
+namespace rolypoly::mesh {
+
+enum class DefectKind {
+  kNonFinite,                // triangles with a NaN/infinite coordinate or an out-of-range index
+  kDuplicateVertices,        // vertices at the same position (within the weld tolerance)
+  kDegenerateTriangle,       // repeated vertex or exactly collinear corners: no area
+  kDuplicateTriangle,        // a triangle on the same three vertices as an earlier one
+  kOpenBoundary,             // edges with one triangle: holes
+  kNonManifoldEdge,          // edges with more than two triangles
+  kNonManifoldVertex,        // vertices whose triangles form several fans (bow-tie)
+  kInconsistentOrientation,  // neighbours that traverse their shared edge the same way
+  kInverted,                 // shells oriented inward (negative volume where positive is due)
+  kSelfIntersection,         // pairs of non-adjacent triangles that intersect
+  kSeveralShells,            // more than one connected shell (allowed in a solid)
+};
+
+// Short lower-case name: "open boundary", "non-manifold edge", ...
+const char* to_string(DefectKind kind);
+
+struct Defect {
+  DefectKind kind = DefectKind::kNonFinite;
+  // What is counted depends on the kind: triangles (non-finite, degenerate, duplicate,
+  // reoriented), vertices (duplicate, non-manifold), edges (boundary, non-manifold),
+  // shells (inverted, several), triangle pairs (self-intersection).
+  std::size_t count = 0;
+  // The first few places, as input triangle indices or positions in mm:
+  // "triangles 12, 40, 77 and 9 more", "edge (1.20, 3.40, 0.00)-(1.20, 3.90, 0.00)".
+  std::string where;
+  bool repaired = false;  // made safe by a repair listed in ValidationReport::repairs
+};
+
+struct ValidationReport {
+  std::size_t input_triangles = 0;
+  std::size_t output_triangles = 0;
+  std::size_t output_vertices = 0;
+  std::size_t shells = 0;  // edge-connected shells of the output
+  // Every defect found in the input, once per kind, counted after welding and before the
+  // other repairs. A kind whose places are only partly repaired appears twice: the
+  // repaired part and the rest.
+  std::vector<Defect> defects;
+  // What was done, in order: "welded 17568 duplicate vertices", "removed 2 degenerate
+  // triangles", "reoriented 120 triangles", "flipped 1 inverted shell".
+  std::vector<std::string> repairs;
+  // Closed, edge-manifold and vertex-manifold, consistently oriented with outward normals
+  // (a shell nested inside another points inward), no self-intersections, not empty.
+  // Several disjoint shells are allowed.
+  bool is_solid = false;
+  // When !is_solid: why, in one sentence, with what the user can do.
+  std::string reason;
+
+  // The defects of one kind, repaired or not, summed (0 when absent).
+  std::size_t count(DefectKind kind) const;
+  // Whether any place of this kind is left unrepaired.
+  bool has_unrepaired(DefectKind kind) const;
+};
+
+struct ValidationOptions {
+  // Vertices closer than this are merged; 0 merges only identical positions (-0 == +0).
+  double weld_tolerance_mm = 0.0;
+  // Exact-predicate test of every pair of triangles whose boxes overlap (the slow part);
+  // when false, self-intersections are neither reported nor held against `is_solid`.
+  bool check_self_intersections = true;
+};
+
+struct ValidatedMesh {
+  TriangleMesh mesh;  // the repaired mesh: welded, only referenced vertices, outward
+  ValidationReport report;
+};
+
+// Welds vertices, drops degenerate (repeated index, zero area) and duplicate triangles,
+// makes orientation consistent per shell (BFS over manifold edges), flips shells that are
+// inverted (decided by nesting: a shell inside an odd number of closed shells points
+// inward), and detects open boundary, non-manifold edges and vertices, self-intersections
+// (exact predicates) and several shells. Progress stage: "validating".
+// Linear in the number of triangles apart from the self-intersection test (n log n
+// for a surface whose triangles have overlapping boxes only with their neighbours).
+ValidatedMesh validate_and_repair(TriangleMesh soup, const ValidationOptions& options = {},
+                                  const ProgressFn& progress = {});
+
+}  // namespace rolypoly::mesh

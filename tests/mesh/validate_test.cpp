@@ -1,0 +1,417 @@
+#include "mesh/validate.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <string>
+
+#include "mass/mass_properties.h"
+#include "support/solids.h"
+
+namespace rolypoly::mesh {
+namespace {
+
+// A binary STL read as a soup (three vertices a triangle), kept here so that these tests
+// do not depend on the real reader.
+std::optional<TriangleMesh> read_binary_stl(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  char header[84];
+  if (!in.read(header, sizeof header)) return std::nullopt;
+  std::uint32_t count;
+  std::memcpy(&count, header + 80, 4);
+  std::vector<char> bytes(std::size_t{count} * 50);
+  if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()))) return std::nullopt;
+  TriangleMesh m;
+  m.vertices.reserve(3 * std::size_t{count});
+  m.triangles.reserve(count);
+  for (std::uint32_t t = 0; t < count; ++t) {
+    const char* rec = bytes.data() + std::size_t{t} * 50 + 12;
+    for (int c = 0; c < 3; ++c) {
+      float xyz[3];
+      std::memcpy(xyz, rec + 12 * c, 12);
+      m.vertices.emplace_back(xyz[0], xyz[1], xyz[2]);
+    }
+    m.triangles.push_back({3 * t, 3 * t + 1, 3 * t + 2});
+  }
+  return m;
+}
+
+// Every triangle with its own three vertices, as an STL file stores it.
+TriangleMesh unwelded(const TriangleMesh& m) {
+  TriangleMesh s;
+  for (const Triangle& t : m.triangles) {
+    const auto base = static_cast<std::uint32_t>(s.vertices.size());
+    for (const std::uint32_t v : t) s.vertices.push_back(m.vertices[v]);
+    s.triangles.push_back({base, base + 1, base + 2});
+  }
+  return s;
+}
+
+TriangleMesh append(TriangleMesh a, const TriangleMesh& b) {
+  const auto base = static_cast<std::uint32_t>(a.vertices.size());
+  a.vertices.insert(a.vertices.end(), b.vertices.begin(), b.vertices.end());
+  for (const Triangle& t : b.triangles) a.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  return a;
+}
+
+TriangleMesh reversed(TriangleMesh m) {
+  for (Triangle& t : m.triangles) std::swap(t[1], t[2]);
+  return m;
+}
+
+const Defect* find(const ValidationReport& r, DefectKind kind) {
+  for (const Defect& d : r.defects)
+    if (d.kind == kind) return &d;
+  return nullptr;
+}
+
+std::string describe(const ValidationReport& r) {
+  std::string s;
+  for (const Defect& d : r.defects)
+    s += std::string(to_string(d.kind)) + " x" + std::to_string(d.count) +
+         (d.repaired ? " (repaired)" : "") + ": " + d.where + "\n";
+  for (const std::string& fix : r.repairs) s += "repair: " + fix + "\n";
+  s += r.is_solid ? "solid\n" : "not solid: " + r.reason + "\n";
+  return s;
+}
+
+TEST(Validate, CleanCubeIsSolidWithNoDefects) {
+  const ValidatedMesh v = validate_and_repair(test::box_mesh(Vec3(0, 0, 0), Vec3(10, 20, 30)));
+  EXPECT_TRUE(v.report.is_solid) << describe(v.report);
+  EXPECT_TRUE(v.report.defects.empty()) << describe(v.report);
+  EXPECT_TRUE(v.report.repairs.empty()) << describe(v.report);
+  EXPECT_EQ(v.report.input_triangles, 12u);
+  EXPECT_EQ(v.report.output_triangles, 12u);
+  EXPECT_EQ(v.report.output_vertices, 8u);
+  EXPECT_EQ(v.report.shells, 1u);
+  EXPECT_TRUE(v.report.reason.empty());
+}
+
+TEST(Validate, CleanSphereIsSolidWithNoDefectsAndKeepsItsVolume) {
+  const TriangleMesh sphere = test::uv_sphere(25.0, 48, 24);
+  const ValidatedMesh v = validate_and_repair(sphere);
+  EXPECT_TRUE(v.report.is_solid) << describe(v.report);
+  EXPECT_TRUE(v.report.defects.empty()) << describe(v.report);
+  EXPECT_EQ(v.report.output_triangles, sphere.triangles.size());
+  EXPECT_NEAR(mass::solid_moments(v.mesh).zeroth, mass::solid_moments(sphere).zeroth, 1e-9);
+}
+
+TEST(Validate, EmptyMeshIsNotSolidAndSaysWhy) {
+  const ValidatedMesh v = validate_and_repair(TriangleMesh{});
+  EXPECT_FALSE(v.report.is_solid);
+  EXPECT_FALSE(v.report.reason.empty());
+  EXPECT_EQ(v.report.output_triangles, 0u);
+}
+
+TEST(Validate, NonFiniteAndOutOfRangeTrianglesAreDroppedNotTrusted) {
+  TriangleMesh m = test::box_mesh(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  m.vertices.push_back(Vec3(std::numeric_limits<double>::quiet_NaN(), 0, 0));
+  m.vertices.push_back(Vec3(std::numeric_limits<double>::infinity(), 0, 0));
+  m.triangles.push_back({0, 1, 8});
+  m.triangles.push_back({9, 1, 2});
+  m.triangles.push_back({0, 1, 4000000000u});
+  const ValidatedMesh v = validate_and_repair(m);
+  EXPECT_EQ(v.report.count(DefectKind::kNonFinite), 3u) << describe(v.report);
+  EXPECT_FALSE(v.report.has_unrepaired(DefectKind::kNonFinite));
+  EXPECT_TRUE(v.report.is_solid) << describe(v.report);
+  EXPECT_EQ(v.report.output_vertices, 8u);
+  EXPECT_EQ(v.report.output_triangles, 12u);
+}
+
+TEST(Validate, GarbageOnlyIsNotSolid) {
+  TriangleMesh m;
+  m.vertices = {Vec3(std::nan(""), 0, 0), Vec3(0, 0, 0)};
+  m.triangles = {{0, 1, 1}, {5, 6, 7}, {1, 1, 1}};
+  const ValidatedMesh v = validate_and_repair(m);
+  EXPECT_FALSE(v.report.is_solid);
+  EXPECT_FALSE(v.report.reason.empty());
+  EXPECT_TRUE(v.mesh.triangles.empty());
+}
+
+TEST(Weld, StlSoupOfACubeWeldsToEightVertices) {
+  const ValidatedMesh v = validate_and_repair(unwelded(test::box_mesh(Vec3(0, 0, 0), Vec3(1, 2, 3))));
+  EXPECT_TRUE(v.report.is_solid) << describe(v.report);
+  EXPECT_EQ(v.report.output_vertices, 8u);
+  EXPECT_EQ(v.report.count(DefectKind::kDuplicateVertices), 36u - 8u);
+  EXPECT_FALSE(v.report.has_unrepaired(DefectKind::kDuplicateVertices));
+  ASSERT_FALSE(v.report.repairs.empty());
+  EXPECT_EQ(v.report.repairs[0], "welded 28 duplicate vertices");
+}
+
+TEST(Weld, NegativeZeroWeldsWithPositiveZero) {
+  TriangleMesh m = unwelded(test::box_mesh(Vec3(0, 0, 0), Vec3(1, 1, 1)));
+  for (std::size_t i = 0; i < m.vertices.size(); i += 2)
+    for (int d = 0; d < 3; ++d)
+      if (m.vertices[i][d] == 0.0) m.vertices[i][d] = -0.0;
+  const ValidatedMesh v = validate_and_repair(m);
+  EXPECT_EQ(v.report.output_vertices, 8u);
+  EXPECT_TRUE(v.report.is_solid) << describe(v.report);
+}
+
+TEST(Weld, ToleranceClosesCracksThatExactWeldingLeavesOpen) {
+  TriangleMesh m = unwelded(test::box_mesh(Vec3(0, 0, 0), Vec3(10, 10, 10)));
+  for (std::size_t i = 0; i < m.vertices.size(); ++i)
+    m.vertices[i] += Vec3(1e-4, -1e-4, 0.5e-4) * static_cast<double>(i % 3);
+  EXPECT_FALSE(validate_and_repair(m).report.is_solid);
+  ValidationOptions options;
+  options.weld_tolerance_mm = 1e-3;
+  const ValidatedMesh v = validate_and_repair(m, options);
+  EXPECT_EQ(v.report.output_vertices, 8u);
+  EXPECT_TRUE(v.report.is_solid) << describe(v.report);
+}
+
+TEST(Validate, DegenerateAndDuplicateTrianglesAreRemoved) {
+  TriangleMesh m = test::box_mesh(Vec3(0, 0, 0), Vec3(2, 2, 2));
+  m.vertices.push_back(Vec3(1, 0, 0));   // 8: midpoint of edge 0-1
+  m.triangles.push_back({0, 8, 1});      // collinear: no area
+  m.triangles.push_back({2, 2, 3});      // repeated index
+  m.triangles.push_back(m.triangles[3]); // a copy
+  const ValidatedMesh v = validate_and_repair(m);
+  EXPECT_EQ(v.report.count(DefectKind::kDegenerateTriangle), 2u) << describe(v.report);
+  EXPECT_EQ(v.report.count(DefectKind::kDuplicateTriangle), 1u);
+  EXPECT_TRUE(v.report.is_solid) << describe(v.report);
+  EXPECT_EQ(v.report.output_triangles, 12u);
+  EXPECT_EQ(v.report.output_vertices, 8u);
+}
+
+TEST(Validate, BackToBackCopiesCancelAndJoinTwoBoxesIntoOne) {
+  // Two boxes sharing a face, each closed: the shared wall appears twice, back to back.
+  const TriangleMesh a = test::box_mesh(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  const TriangleMesh b = test::box_mesh(Vec3(1, 0, 0), Vec3(2, 1, 1));
+  const ValidatedMesh v = validate_and_repair(unwelded(append(a, b)));
+  EXPECT_EQ(v.report.count(DefectKind::kDuplicateTriangle), 2u) << describe(v.report);
+  EXPECT_TRUE(v.report.is_solid) << describe(v.report);
+  EXPECT_EQ(v.report.output_triangles, 20u);
+  EXPECT_EQ(v.report.shells, 1u);
+  EXPECT_NEAR(mass::solid_moments(v.mesh).zeroth, 2.0, 1e-12);
+}
+
+TEST(Orient, InvertedMeshIsRepairedToPositiveVolumeWithTheSameMassProperties) {
+  const TriangleMesh sphere = test::uv_sphere(10.0, 40, 20);
+  const ValidatedMesh v = validate_and_repair(reversed(sphere));
+  ASSERT_TRUE(v.report.is_solid) << describe(v.report);
+  const Defect* inverted = find(v.report, DefectKind::kInverted);
+  ASSERT_NE(inverted, nullptr);
+  EXPECT_EQ(inverted->count, 1u);
+  EXPECT_TRUE(inverted->repaired);
+  EXPECT_EQ(v.report.count(DefectKind::kInconsistentOrientation), 0u);
+  const mass::Moments want = mass::solid_moments(sphere);
+  const mass::Moments got = mass::solid_moments(v.mesh);
+  EXPECT_GT(got.zeroth, 0.0);
+  EXPECT_NEAR(got.zeroth, want.zeroth, 1e-9 * want.zeroth);
+  EXPECT_NEAR((got.centroid() - want.centroid()).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((got.inertia_about_centroid() - want.inertia_about_centroid()).norm(), 0.0,
+              1e-9 * want.inertia_about_centroid().norm());
+}
+
+TEST(Orient, SoupWithAFlippedPatchIsReoriented) {
+  const TriangleMesh sphere = test::uv_sphere(10.0, 32, 16);
+  TriangleMesh m = sphere;
+  // Flip the bottom cap and the first band: a connected patch of 3 * 32 triangles.
+  for (std::size_t t = 0; t < 96; ++t) std::swap(m.triangles[t][1], m.triangles[t][2]);
+  const ValidatedMesh v = validate_and_repair(unwelded(m));
+  ASSERT_TRUE(v.report.is_solid) << describe(v.report);
+  const Defect* d = find(v.report, DefectKind::kInconsistentOrientation);
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(d->count, 96u);
+  EXPECT_TRUE(d->repaired);
+  EXPECT_EQ(d->where, "triangles 0, 1, 2 and 93 more");
+  EXPECT_EQ(find(v.report, DefectKind::kInverted), nullptr);
+  EXPECT_NEAR(mass::solid_moments(v.mesh).zeroth, mass::solid_moments(sphere).zeroth, 1e-9);
+}
+
+TEST(Orient, InnerShellNestedInAnotherIsOrientedInward) {
+  // A hollow box: the cavity's surface must point into the cavity (negative volume).
+  const TriangleMesh outer = test::box_mesh(Vec3(0, 0, 0), Vec3(10, 10, 10));
+  const TriangleMesh inner = test::box_mesh(Vec3(2, 2, 2), Vec3(8, 8, 8));
+  for (const bool inner_given_outward : {true, false}) {
+    const TriangleMesh m = append(outer, inner_given_outward ? inner : reversed(inner));
+    const ValidatedMesh v = validate_and_repair(m);
+    EXPECT_TRUE(v.report.is_solid) << describe(v.report);
+    EXPECT_EQ(v.report.shells, 2u);
+    EXPECT_NEAR(mass::solid_moments(v.mesh).zeroth, 1000.0 - 216.0, 1e-9);
+    EXPECT_EQ(v.report.count(DefectKind::kInverted), inner_given_outward ? 1u : 0u)
+        << describe(v.report);
+  }
+}
+
+TEST(Validate, FinOnAnEdgeReportsANonManifoldEdge) {
+  TriangleMesh m = test::box_mesh(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  m.vertices.push_back(Vec3(0.5, -1, -1));  // 8: a fin hanging off edge 0-1
+  m.triangles.push_back({0, 1, 8});
+  const ValidatedMesh v = validate_and_repair(m);
+  EXPECT_FALSE(v.report.is_solid);
+  EXPECT_EQ(v.report.count(DefectKind::kNonManifoldEdge), 1u) << describe(v.report);
+  EXPECT_TRUE(v.report.has_unrepaired(DefectKind::kNonManifoldEdge));
+  EXPECT_EQ(find(v.report, DefectKind::kNonManifoldEdge)->where,
+            "edge (0.00, 0.00, 0.00)-(1.00, 0.00, 0.00)");
+  EXPECT_NE(v.report.reason.find("non-manifold edge"), std::string::npos) << v.report.reason;
+}
+
+TEST(Validate, BowTieOfTwoTrianglesSharingOnlyAVertexReportsANonManifoldVertex) {
+  TriangleMesh m;
+  m.vertices = {Vec3(0, 0, 0), Vec3(1, 1, 0), Vec3(1, -1, 0), Vec3(-1, 1, 0), Vec3(-1, -1, 0)};
+  m.triangles = {{0, 2, 1}, {0, 3, 4}};
+  const ValidatedMesh v = validate_and_repair(m);
+  EXPECT_FALSE(v.report.is_solid);
+  EXPECT_EQ(v.report.count(DefectKind::kNonManifoldVertex), 1u) << describe(v.report);
+  EXPECT_EQ(find(v.report, DefectKind::kNonManifoldVertex)->where,
+            "vertex at (0.00, 0.00, 0.00)");
+  EXPECT_EQ(v.report.count(DefectKind::kSelfIntersection), 0u);
+}
+
+TEST(Validate, TwoClosedBoxesTouchingAtACornerReportANonManifoldVertex) {
+  const TriangleMesh m = append(test::box_mesh(Vec3(0, 0, 0), Vec3(1, 1, 1)),
+                                test::box_mesh(Vec3(1, 1, 1), Vec3(2, 2, 2)));
+  const ValidatedMesh v = validate_and_repair(unwelded(m));
+  EXPECT_FALSE(v.report.is_solid);
+  EXPECT_EQ(v.report.count(DefectKind::kNonManifoldVertex), 1u) << describe(v.report);
+  EXPECT_EQ(v.report.count(DefectKind::kSelfIntersection), 0u);
+}
+
+TEST(Validate, HoleReportsOpenBoundaryWithTheRightEdgeCount) {
+  TriangleMesh m = test::uv_sphere(10.0, 24, 12);
+  m.triangles.erase(m.triangles.begin(), m.triangles.begin() + 24);  // the bottom cap
+  const ValidatedMesh v = validate_and_repair(unwelded(m));
+  EXPECT_FALSE(v.report.is_solid);
+  EXPECT_EQ(v.report.count(DefectKind::kOpenBoundary), 24u) << describe(v.report);
+  EXPECT_NE(v.report.reason.find("close the 24 boundary edges (holes)"), std::string::npos)
+      << v.report.reason;
+}
+
+TEST(SelfIntersection, TwoOverlappingCubesIntersectAndAreNotSolid) {
+  const TriangleMesh m = append(test::box_mesh(Vec3(0, 0, 0), Vec3(2, 2, 2)),
+                                test::box_mesh(Vec3(1, 1.5, 0.5), Vec3(3, 3.5, 2.5)));
+  const ValidatedMesh v = validate_and_repair(m);
+  EXPECT_FALSE(v.report.is_solid);
+  EXPECT_GT(v.report.count(DefectKind::kSelfIntersection), 0u) << describe(v.report);
+  EXPECT_TRUE(v.report.has_unrepaired(DefectKind::kSelfIntersection));
+  EXPECT_NE(v.report.reason.find("boolean union"), std::string::npos) << v.report.reason;
+}
+
+TEST(SelfIntersection, CoplanarFoldAcrossASharedEdgeCounts) {
+  // Two triangles on edge 0-1, both on the same side of it in one plane: they overlap.
+  TriangleMesh m;
+  m.vertices = {Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(1, 1, 0), Vec3(1, 2, 0)};
+  m.triangles = {{0, 1, 2}, {1, 0, 3}};
+  const ValidatedMesh v = validate_and_repair(m);
+  EXPECT_EQ(v.report.count(DefectKind::kSelfIntersection), 1u) << describe(v.report);
+}
+
+TEST(SelfIntersection, CrossingBeyondASharedVertexCounts) {
+  // Triangles sharing vertex 0 whose interiors cross along a segment from it.
+  TriangleMesh m;
+  m.vertices = {Vec3(0, 0, 0), Vec3(2, -1, 0), Vec3(2, 1, 0), Vec3(2, 0, -1), Vec3(2, 0, 1)};
+  m.triangles = {{0, 1, 2}, {0, 3, 4}};
+  const ValidatedMesh v = validate_and_repair(m);
+  EXPECT_EQ(v.report.count(DefectKind::kSelfIntersection), 1u) << describe(v.report);
+  // The same pair with the second turned so that it only touches at the vertex.
+  m.vertices[3] = Vec3(-2, 0, -1);
+  m.vertices[4] = Vec3(-2, 0, 1);
+  EXPECT_EQ(validate_and_repair(m).report.count(DefectKind::kSelfIntersection), 0u);
+}
+
+TEST(SelfIntersection, CheckCanBeTurnedOff) {
+  const TriangleMesh m = append(test::box_mesh(Vec3(0, 0, 0), Vec3(2, 2, 2)),
+                                test::box_mesh(Vec3(1, 1, 1), Vec3(3, 3, 3)));
+  ValidationOptions options;
+  options.check_self_intersections = false;
+  const ValidatedMesh v = validate_and_repair(m, options);
+  EXPECT_EQ(v.report.count(DefectKind::kSelfIntersection), 0u);
+  EXPECT_TRUE(v.report.is_solid) << describe(v.report);
+}
+
+TEST(Validate, TwoDisjointCubesAreSolidWithSeveralShells) {
+  const TriangleMesh m = append(test::box_mesh(Vec3(0, 0, 0), Vec3(1, 1, 1)),
+                                test::box_mesh(Vec3(3, 0, 0), Vec3(4, 1, 1)));
+  const ValidatedMesh v = validate_and_repair(unwelded(m));
+  EXPECT_TRUE(v.report.is_solid) << describe(v.report);
+  EXPECT_EQ(v.report.shells, 2u);
+  const Defect* d = find(v.report, DefectKind::kSeveralShells);
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(d->count, 2u);
+  EXPECT_EQ(v.report.count(DefectKind::kSelfIntersection), 0u);
+}
+
+TEST(Validate, ReportsProgressFromZeroToOne) {
+  std::vector<double> seen;
+  validate_and_repair(test::box_mesh(Vec3(0, 0, 0), Vec3(1, 1, 1)), {},
+                      [&](std::string_view stage, double f) {
+                        EXPECT_EQ(stage, "validating");
+                        seen.push_back(f);
+                      });
+  ASSERT_FALSE(seen.empty());
+  EXPECT_EQ(seen.front(), 0.0);
+  EXPECT_EQ(seen.back(), 1.0);
+  EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+}
+
+// --- The shared test meshes against MANIFEST.md ---------------------------------------
+
+struct Expected {
+  const char* file;
+  std::size_t boundary_edges, nonmanifold_edges, intersecting_pairs, shells;
+  bool solid, inverted;
+};
+
+// MANIFEST.md: counts after welding by position, self-intersections with exact predicates.
+constexpr Expected kManifest[] = {
+    {"spot.stl", 0, 0, 0, 1, true, false},
+    {"homer.stl", 0, 0, 0, 1, true, false},
+    {"cactus.stl", 0, 0, 0, 1, true, false},
+    {"screwdriver.stl", 0, 0, 0, 1, true, false},
+    {"lion_vase.stl", 0, 0, 0, 1, true, false},
+    {"teapot_closed.stl", 0, 0, 0, 2, true, false},
+    {"bunny_zipper.stl", 223, 0, 0, 1, false, false},
+    {"utah_teapot_newell.stl", 160, 0, 161, 4, false, false},
+    {"owl_bottom_t10k_49884.stl", 0, 4, 617, 9, false, false},
+    {"bunny_576k.stl", 0, 0, 0, 2, true, false},
+    {"spot_flipped.stl", 0, 0, 0, 1, true, true},
+    {"spot_holes.stl", 54, 0, 0, 1, false, false},
+    {"spot_defects.stl", 5, 5, 2, 2, false, false},
+    {"spot_overlap.stl", 0, 0, 314, 2, false, false},
+};
+
+class SharedMeshes : public ::testing::TestWithParam<Expected> {};
+
+TEST_P(SharedMeshes, ReportMatchesTheManifest) {
+  const Expected& e = GetParam();
+  const std::filesystem::path path = std::filesystem::path(ROLYPOLY_SHARED_MESHES_DIR) / e.file;
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent";
+  const std::optional<TriangleMesh> soup = read_binary_stl(path);
+  ASSERT_TRUE(soup.has_value()) << path;
+  const ValidatedMesh v = validate_and_repair(*soup);
+  const ValidationReport& r = v.report;
+  SCOPED_TRACE(describe(r));
+  EXPECT_EQ(r.count(DefectKind::kOpenBoundary), e.boundary_edges);
+  EXPECT_EQ(r.count(DefectKind::kNonManifoldEdge), e.nonmanifold_edges);
+  EXPECT_EQ(r.count(DefectKind::kSelfIntersection), e.intersecting_pairs);
+  // The manifest counts the input's shells; the repairs can remove some (spot_defects'
+  // back-to-back pair), which the report tells as a repaired kSeveralShells.
+  EXPECT_EQ(std::max<std::size_t>(1, r.count(DefectKind::kSeveralShells)), e.shells);
+  EXPECT_EQ(r.is_solid, e.solid);
+  EXPECT_EQ(r.count(DefectKind::kInverted) > 0, e.inverted);
+  if (e.solid) {
+    EXPECT_GT(mass::solid_moments(v.mesh).zeroth, 0.0);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Validate, SharedMeshes, ::testing::ValuesIn(kManifest),
+                         [](const ::testing::TestParamInfo<Expected>& info) {
+                           std::string name = info.param.file;
+                           name = name.substr(0, name.find('.'));
+                           for (char& c : name)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return name;
+                         });
+
+}  // namespace
+}  // namespace rolypoly::mesh
