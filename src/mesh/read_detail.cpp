@@ -16,10 +16,9 @@ std::string where_byte(std::string_view name, std::uint64_t byte) {
   return fmt::format("{}: byte {}", name, byte);
 }
 
-std::string quote_token(std::string_view token) {
-  constexpr std::size_t kMaxShown = 40;
+std::string quote_token(std::string_view token, std::size_t max_shown) {
   std::string out = "'";
-  for (std::size_t i = 0; i < token.size() && i < kMaxShown; ++i) {
+  for (std::size_t i = 0; i < token.size() && i < max_shown; ++i) {
     const auto c = static_cast<unsigned char>(token[i]);
     if (c >= 0x20 && c < 0x7f) {
       out += static_cast<char>(c);
@@ -27,7 +26,7 @@ std::string quote_token(std::string_view token) {
       out += fmt::format("\\x{:02x}", c);
     }
   }
-  if (token.size() > kMaxShown) out += "...";
+  if (token.size() > max_shown) out += "...";
   out += "'";
   return out;
 }

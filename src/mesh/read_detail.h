@@ -29,8 +29,9 @@ bool looks_like_ascii_stl(std::string_view bytes);
 std::string where_line(std::string_view name, std::uint64_t line);
 // "toy.stl: byte 84"
 std::string where_byte(std::string_view name, std::uint64_t byte);
-// A token from a file, quoted and made printable (cut to 40 characters) for a message.
-std::string quote_token(std::string_view token);
+// A token from a file, quoted and made printable (cut to max_shown characters) for a
+// message.
+std::string quote_token(std::string_view token, std::size_t max_shown = 40);
 
 inline bool is_blank(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';

@@ -229,7 +229,7 @@ Result<Part*> Reader::load_part(std::string_view path, const Part* from, pugi::x
       return error_at(ErrorCode::kUnsupported, *part, part->model,
                       fmt::format("the model requires the 3MF extension {}, which rolypoly "
                                   "does not read; export the model as a plain 3MF mesh or STL",
-                                  quote_token(uri)));
+                                  quote_token(uri, 200)));
     }
   }
 
