@@ -200,6 +200,10 @@ struct Parser {
       const unsigned bit = static_cast<unsigned>(to_upper(c) - 'A');
       ++i;
       out.present |= 1u << bit;
+      // PrusaSlicer writes M862.3 P "MK3S": a string after spaces belongs to the letter.
+      std::size_t after = i;
+      while (after < s.size() && is_space(s[after])) ++after;
+      if (after < s.size() && s[after] == '"') i = after;
       if (i < s.size() && s[i] == '"') {  // quoted string, "" is an escaped quote
         ++i;
         for (;;) {

@@ -85,6 +85,20 @@ Status run(Source& source, std::uint64_t total_bytes, const std::string& name,
   bool skipping = false;  // inside the rest of an over-long comment line
   bool eof = false;
 
+  // One line, or its first max_line bytes when it is an over-long comment.
+  auto deliver = [&](const char* b, const char* e) -> Status {
+    ++line_no;
+    if (static_cast<std::size_t>(e - b) <= max_line) return on_line(strip_cr(b, e), line_no);
+    if (!is_comment_start(b, e)) {
+      return make_error(ErrorCode::kLimit,
+                        fmt::format("line longer than {} bytes: not G-code a slicer writes",
+                                    max_line),
+                        fmt::format("line {}", line_no));
+    }
+    ++truncated;
+    return on_line(std::string_view(b, max_line), line_no);
+  };
+
   for (;;) {
     // Every complete line in the buffer.
     while (begin < end) {
@@ -94,33 +108,21 @@ Status run(Source& source, std::uint64_t total_bytes, const std::string& name,
       if (skipping) {
         skipping = false;
       } else {
-        ++line_no;
-        Status s = on_line(strip_cr(base + begin, nl), line_no);
+        Status s = deliver(base + begin, nl);
         if (!s.ok()) return s;
       }
       begin = next;
     }
-    // A partial line longer than allowed.
+    // A partial line longer than allowed: deliver its start, drop the rest.
     if (!skipping && end - begin > max_line) {
-      ++line_no;
-      if (!is_comment_start(base + begin, base + end)) {
-        return make_error(ErrorCode::kLimit,
-                          fmt::format("line longer than {} bytes: this is not G-code a slicer "
-                                      "writes",
-                                      max_line),
-                          fmt::format("line {}", line_no));
-      }
-      Status s = on_line(std::string_view(base + begin, max_line), line_no);
+      Status s = deliver(base + begin, base + end);
       if (!s.ok()) return s;
-      ++truncated;
       skipping = true;
-      begin = end;
     }
-    if (skipping) begin = end;  // drop the rest of the long comment
+    if (skipping) begin = end;
     if (eof) {
       if (begin < end) {
-        ++line_no;
-        Status s = on_line(strip_cr(base + begin, base + end), line_no);
+        Status s = deliver(base + begin, base + end);
         if (!s.ok()) return s;
       }
       break;
@@ -147,12 +149,12 @@ Status run(Source& source, std::uint64_t total_bytes, const std::string& name,
                         name);
     }
     if (progress && total_bytes > 0 && consumed >= next_report) {
-      report(progress, "reading G-code", static_cast<double>(consumed) / total_bytes);
+      report_progress(progress, "reading G-code", static_cast<double>(consumed) / total_bytes);
       next_report = consumed + (std::uint64_t{8} << 20);
     }
   }
   if (truncated_lines) *truncated_lines = truncated;
-  if (progress) report(progress, "reading G-code", 1.0);
+  if (progress) report_progress(progress, "reading G-code", 1.0);
   return ok_status();
 }
 
