@@ -1,17 +1,220 @@
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+
 #include <fmt/core.h>
+#include <fmt/ranges.h>
 
 #include "cli/commands.h"
 #include "cli/exit_codes.h"
+#include "cli/profile_paths.h"
+#include "cli/terminal.h"
+#include "design/design_toy.h"
+#include "design/orientation.h"
+#include "design/upper_part.h"
+#include "mesh/mesh_reader.h"
+#include "mesh/validate.h"
+#include "report/design_record.h"
 
 namespace rolypoly::cli {
+namespace {
 
-// Work in progress: the design pipeline lands in the following commits.
+struct DesignArgs {
+  std::string mesh;
+  std::string output;
+  std::string units = "mm";
+  std::string up = "+z";
+  std::optional<double> height_mm;
+  std::optional<double> scale;
+  std::string material = "pla";
+  std::string print = "standard_0.2mm";
+  std::string printer = "prusa_mk3s";
+  std::string density = "nominal";
+  std::string profiles;
+  double min_infill = 10.0;
+  std::optional<double> cut_height;
+  bool no_peg = false;
+  double peg_radius = 3.0;
+  double peg_height = 4.0;
+  double peg_clearance = 0.2;
+  std::vector<double> weights;
+  double margin = 0.9;
+  double cell_mm = 0.0;
+  bool json = false;
+  bool quiet = false;
+};
+
+std::string hint_for_failure(const design::ToyCheck& c) {
+  if (c.margin_mm <= 0)
+    return "the centre of mass sits above the righting point 1/(2a): try a larger --height (a heavier base "
+           "relative to U), a denser material for the base, a lower --min-infill, or a larger --margin limit";
+  return "it is too close to the threshold to be reliable: lower --min-infill or --margin, or try a denser material";
+}
+
+void print_summary(const design::Design& d, const report::DesignInputs& in, const mesh::ValidationReport& v,
+                   const std::filesystem::path& folder) {
+  const design::ToyCheck& c = d.check;
+  const auto& s = in.settings;
+  fmt::print("rolypoly design: {}\n", in.mesh_file.string());
+  fmt::print("  mesh          {} triangles, {} shell(s){}\n", v.output_triangles, v.shells,
+             v.repairs.empty() ? "" : fmt::format(", repaired: {}", fmt::join(v.repairs, "; ")));
+  fmt::print("  material      {} ({:.2f} g/cm³), print {} ({} perimeters, {:.2f} mm layers, {})\n",
+             s.material.name, s.material.density_g_cm3, s.print.id, s.print.perimeters,
+             s.print.layer_height_mm, s.print.infill_pattern);
+  fmt::print("  density map   {}{}\n", s.density.name, s.density.measured ? "" : " — UNMEASURED: nominal % taken as real");
+  fmt::print("  upper part U  height {:.1f} mm, footprint radius {:.1f} mm, mass {:.1f} g{}\n", d.upper.height_mm,
+             d.upper.footprint_radius_mm, c.upper.mass_g, d.upper.peg.present ? ", with socket" : "");
+  fmt::print("  base L        a = {:.5f} /mm, r = {:.2f} mm, height {:.2f} mm, mass {:.1f} g (solid)\n",
+             d.base.a_per_mm, d.base.radius_mm, d.base.height_mm(), c.base.mass_g);
+  fmt::print("  infill        {} level(s):", d.levels.size());
+  for (const auto& level : d.levels)
+    fmt::print(" {:.1f} % ({:.0f} mm³)", level.nominal_percent, level.infill_volume_mm3);
+  fmt::print("\n");
+  fmt::print("  toy           mass {:.1f} g, centre of mass ({:.3f}, {:.3f}, {:.2f}) mm\n", c.whole.mass_g,
+             c.whole.center_of_mass_mm.x(), c.whole.center_of_mass_mm.y(), c.whole.center_of_mass_mm.z());
+  fmt::print("  balance       righting point 1/(2a) = {:.2f} mm, margin {:.2f} mm, 2a·c_M = {:.3f}\n",
+             c.righting_height_mm, c.margin_mm, c.margin_ratio);
+  fmt::print("  swing         amplitude atan(2ar) = {:.2f}°, lean from 0.1 mm sideways error {:.2f}°\n",
+             c.amplitude_deg, c.lean_per_0_1mm_deg);
+  fmt::print("  terms         P = {:.4f}, S = {:.4f}, D = {:.4f} rad, {} round(s)\n", c.stability_term,
+             c.shape_term, c.amplitude_term, d.rounds);
+  for (const std::string& note : d.notes) fmt::print("  note          {}\n", note);
+  fmt::print("  verdict       {}\n", c.rights_itself() ? "rights itself" : design::to_string(c.balance));
+  fmt::print("  files         {}/ (upper.stl, base.stl, toy.3mf, regions/, design.json)\n", folder.string());
+}
+
+int run_design(const DesignArgs& a) {
+  Terminal term(detect_terminal(a.quiet));
+  auto fail = [&](const Error& e, std::string_view hint = {}) {
+    term.finish_progress();
+    term.error(e, hint);
+    return exit_code_for(e.code);
+  };
+  if (a.height_mm && a.scale) return fail(make_error(ErrorCode::kInvalidArgument, "give --height or --scale, not both"));
+  if (a.weights.size() != 0 && a.weights.size() != 3)
+    return fail(make_error(ErrorCode::kInvalidArgument, "--weights takes three numbers: λ_S,λ_P,λ_D"));
+
+  report::DesignInputs in;
+  in.mesh_file = a.mesh;
+  in.units = a.units;
+  in.height_mm = a.height_mm;
+  in.scale = a.scale;
+  Result<double> mm = design::parse_units_mm(a.units);
+  if (!mm) return fail(mm.error());
+  Result<design::UpAxis> up = design::parse_up_axis(a.up);
+  if (!up) return fail(up.error());
+  in.up = *up;
+
+  const std::filesystem::path profiles = profiles_dir(a.profiles);
+  Result<ProfileSet> set = load_profile_set(profiles, a.material, a.print, a.printer, a.density);
+  if (!set) return fail(set.error());
+  design::DesignSettings& s = in.settings;
+  s.material = set->material;
+  s.print = set->print;
+  s.printer = set->printer;
+  s.density = set->density;
+  s.min_infill_percent = a.min_infill;
+  s.margin = a.margin;
+  s.cell_mm = a.cell_mm;
+  if (a.weights.size() == 3) s.weights = {a.weights[0], a.weights[1], a.weights[2]};
+  if (!s.density.measured)
+    term.warning(fmt::format("density profile \"{}\" is unmeasured: nominal infill % is taken as the real "
+                             "volume fraction", s.density.name));
+
+  ProgressFn progress = term.progress();
+  report_progress(progress, "reading", 0.0);
+  Result<mesh::TriangleMesh> soup = mesh::read_mesh(a.mesh);
+  if (!soup) return fail(soup.error());
+  const mesh::ValidatedMesh valid = mesh::validate_and_repair(std::move(*soup), {}, progress);
+  for (const std::string& r : valid.report.repairs) term.info("repaired: " + r);
+  if (!valid.report.is_solid) {
+    term.finish_progress();
+    for (const mesh::Defect& d : valid.report.defects)
+      if (!d.repaired)
+        fmt::print(stderr, "  defect: {} × {}{}\n", mesh::to_string(d.kind), d.count,
+                   d.where.empty() ? "" : " at " + d.where);
+    return fail(make_error(ErrorCode::kInvalidMesh, "not a closed solid: " + valid.report.reason, a.mesh));
+  }
+
+  design::OrientOptions orient{*mm, *up, a.height_mm, a.scale};
+  Result<design::OrientedMesh> oriented = design::orient_and_scale(valid.mesh, orient);
+  if (!oriented) return fail(oriented.error());
+  in.scale_applied = oriented->scale_applied;
+  const double size = mesh::bounding_box(oriented->mesh).size().maxCoeff();
+  if (size < 10.0 || size > 2000.0)
+    term.warning(fmt::format("the model is {:.1f} mm across: check --units, --height or --scale", size));
+
+  in.upper.cut_height_mm = a.cut_height;
+  in.upper.peg.enabled = !a.no_peg;
+  in.upper.peg.radius_mm = a.peg_radius;
+  in.upper.peg.height_mm = a.peg_height;
+  in.upper.peg.clearance_mm = a.peg_clearance;
+  Result<design::PreparedUpper> upper = design::prepare_upper(oriented->mesh, in.upper);
+  if (!upper) return fail(upper.error(), "the mesh could not be cut at the interface");
+
+  Result<design::Design> result = design::design_toy(*upper, s, progress);
+  term.finish_progress();
+  if (!result) return fail(result.error());
+  const design::Design& d = *result;
+
+  const std::filesystem::path folder =
+      a.output.empty() ? std::filesystem::path(std::filesystem::path(a.mesh).stem().string() + "_toy")
+                       : std::filesystem::path(a.output);
+  if (Status w = report::write_design_folder(d, in, valid.report, folder); !w) {
+    term.error(w.error());
+    return kExitOutput;
+  }
+  if (a.json) {
+    fmt::print("{}\n", report::design_json(d, in, valid.report).dump(2));
+  } else {
+    print_summary(d, in, valid.report, folder);
+  }
+  if (!d.check.rights_itself()) {
+    term.error(make_error(ErrorCode::kNotSelfRighting,
+                          fmt::format("the toy would not right itself ({}: 2a·c_M = {:.3f})",
+                                      design::to_string(d.check.balance), d.check.margin_ratio)),
+               hint_for_failure(d.check));
+    return kExitNotSelfRighting;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
 void add_design_command(CLI::App& app, CommandContext& context) {
-  auto* cmd = app.add_subcommand("design", "Design a roly-poly toy from a closed mesh");
-  cmd->callback([&context] {
-    fmt::print(stderr, "error: design is not built yet\n");
-    context.exit_code = kExitFailure;
-  });
+  auto args = std::make_shared<DesignArgs>();
+  CLI::App* cmd = app.add_subcommand("design", "Design a roly-poly toy: the mesh as the upper part U on a "
+                                               "paraboloid base L, balanced by per-region infill density");
+  cmd->add_option("mesh", args->mesh, "Closed mesh: STL, OBJ, OFF, PLY or 3MF")->required();
+  cmd->add_option("-o,--output", args->output, "Output folder (default: <mesh name>_toy)");
+  cmd->add_option("--units", args->units, "Units of the mesh file: mm, cm, m, in")->capture_default_str();
+  cmd->add_option("--up", args->up, "The model's up axis: +z, -z, +y, -y, +x, -x")->capture_default_str();
+  cmd->add_option("--height", args->height_mm, "Scale the model to this height, mm")->check(CLI::PositiveNumber);
+  cmd->add_option("--scale", args->scale, "Or multiply its size by this factor")->check(CLI::PositiveNumber);
+  cmd->add_option("--material", args->material, "Material profile id or .json file")->capture_default_str();
+  cmd->add_option("--print", args->print, "Print profile id or .json file")->capture_default_str();
+  cmd->add_option("--printer", args->printer, "Printer profile id or .json file")->capture_default_str();
+  cmd->add_option("--density-profile", args->density, "Measured-density profile id or .json file")
+      ->capture_default_str();
+  cmd->add_option("--profiles", args->profiles, "Profiles folder (default: the installed profiles)");
+  cmd->add_option("--min-infill", args->min_infill, "Lowest infill, nominal %")
+      ->check(CLI::Range(0.0, 100.0))->capture_default_str();
+  cmd->add_option("--cut-height", args->cut_height, "Interface cut above the model's lowest point, mm")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--no-peg", args->no_peg, "No alignment peg on L and socket in U");
+  cmd->add_option("--peg-radius", args->peg_radius, "Peg radius, mm")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--peg-height", args->peg_height, "Peg height, mm")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--peg-clearance", args->peg_clearance, "Socket clearance, mm")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("--weights", args->weights, "λ_S,λ_P,λ_D of eq. 23 (default 0.2,0.2,6)")->delimiter(',')->expected(3);
+  cmd->add_option("--margin", args->margin, "Stability limit on 2a·c_M (1 is the threshold)")
+      ->check(CLI::Range(0.1, 1.0))->capture_default_str();
+  cmd->add_option("--cell-size", args->cell_mm, "Region grid cell, mm (default: from the size)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--json", args->json, "Print the design record as JSON on stdout");
+  cmd->add_flag("-q,--quiet", args->quiet, "No progress or notes on stderr");
+  cmd->callback([args, &context] { context.exit_code = run_design(*args); });
 }
 
 }  // namespace rolypoly::cli

@@ -10,7 +10,7 @@ namespace rolypoly {
 // stage: short name ("validating", "region moments"); fraction in [0, 1].
 using ProgressFn = std::function<void(std::string_view stage, double fraction)>;
 
-inline void report(const ProgressFn& fn, std::string_view stage, double fraction) {
+inline void report_progress(const ProgressFn& fn, std::string_view stage, double fraction) {
   if (fn) fn(stage, fraction);
 }
 

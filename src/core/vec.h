@@ -1,7 +1,7 @@
 #pragma once
 // Model space is double millimetres, z up (DESIGN.md, "Parts and frame").
 
-#include <Eigen/Core>
+#include <Eigen/Dense>  // Core with cross products (Geometry) and determinants (LU)
 
 namespace rolypoly {
 

@@ -101,9 +101,9 @@ InfillSamples sample_infill(const mesh::TriangleMesh& solid, const Vec3& anchor,
       }
     }
     begin = end;
-    if (++done % 256 == 0) report(progress, "infill regions", static_cast<double>(begin) / crossings.size());
+    if (++done % 256 == 0) report_progress(progress, "infill regions", static_cast<double>(begin) / crossings.size());
   }
-  report(progress, "infill regions", 1.0);
+  report_progress(progress, "infill regions", 1.0);
   return out;
 }
 

@@ -1,0 +1,125 @@
+// Integration tests: the real `rolypoly design` binary on real files.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "support/run_command.h"
+
+namespace rolypoly::cli {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kCli = ROLYPOLY_CLI_PATH;
+const fs::path kExample = fs::path(ROLYPOLY_SOURCE_DIR) / "examples" / "spot.stl";
+const fs::path kShared = ROLYPOLY_SHARED_MESHES_DIR;
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+TEST(DesignCommand, BundledExampleDesignsIntoAToyThatRightsItself) {
+  test::TempDir dir;
+  const std::string out = dir.file("spot_toy");
+  const test::CommandResult r = test::run_command({kCli, "design", kExample.string(), "--up", "+y", "--height", "80", "-o", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("rights itself"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" g"), std::string::npos);
+  EXPECT_NE(r.out.find("°"), std::string::npos);
+  for (const char* f : {"upper.stl", "base.stl", "toy.3mf", "design.json"})
+    EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
+  const nlohmann::json d = read_json(out + "/design.json");
+  EXPECT_EQ(d["result"]["rights_itself"], true);
+  EXPECT_LE(d["result"]["margin_ratio"].get<double>(), 0.9 + 1e-6);
+  EXPECT_LT(d["result"]["off_axis_mm"].get<double>(), 0.01);
+  EXPECT_EQ(d["settings"]["density_profile"]["measured"], false);
+  EXPECT_FALSE(d["regions"].empty());
+  for (const auto& region : d["regions"]) EXPECT_TRUE(fs::exists(fs::path(out) / region["file"].get<std::string>()));
+  // The unmeasured default is said on the terminal too.
+  EXPECT_NE(r.err.find("unmeasured"), std::string::npos);
+}
+
+TEST(DesignCommand, JsonGoesToStdoutAndParses) {
+  test::TempDir dir;
+  const test::CommandResult r = test::run_command(
+      {kCli, "design", kExample.string(), "--up", "+y", "--height", "60", "-o", dir.file("t"), "--json", "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json d = nlohmann::json::parse(r.out);
+  EXPECT_GT(d["base"]["radius_mm"].get<double>(), 0.0);
+  EXPECT_GT(d["result"]["swing_amplitude_deg"].get<double>(), 0.0);
+}
+
+TEST(DesignCommand, EverySubcommandHasHelp) {
+  const test::CommandResult r = test::run_command({kCli, "design", "--help"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("--height"), std::string::npos);
+}
+
+TEST(DesignCommand, MissingFileIsAClearErrorWithExitCode3) {
+  test::TempDir dir;
+  const test::CommandResult r = test::run_command({kCli, "design", dir.file("nope.stl"), "-o", dir.file("o")});
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("nope.stl"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("error:"), std::string::npos);
+}
+
+TEST(DesignCommand, OpenMeshIsRefusedWithExitCode4AndItsDefects) {
+  if (!fs::exists(kShared / "spot_holes.stl")) GTEST_SKIP() << "shared meshes absent";
+  test::TempDir dir;
+  const test::CommandResult r = test::run_command(
+      {kCli, "design", (kShared / "spot_holes.stl").string(), "--up", "+y", "--height", "80", "-o", dir.file("o")});
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_NE(r.err.find("open boundary"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("54"), std::string::npos) << r.err;
+}
+
+TEST(DesignCommand, BadOptionIsAUsageError) {
+  const test::CommandResult r = test::run_command({kCli, "design", kExample.string(), "--up", "sideways"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--up"), std::string::npos);
+}
+
+struct SharedMesh {
+  const char* file;
+  const char* up;
+};
+
+// Every clean mesh of ../shared/meshes designs into a toy that rights itself at 60, 90
+// and 120 mm (issue 6); the large bunny is left to the benchmark.
+TEST(DesignCommand, EveryCleanSharedMeshRightsItselfAtThreeSizes) {
+  if (!fs::exists(kShared)) GTEST_SKIP() << "shared meshes absent";
+  const SharedMesh clean[] = {{"spot.stl", "+y"},        {"homer.stl", "+y"},     {"cactus.stl", "+z"},
+                              {"screwdriver.stl", "+z"}, {"lion_vase.stl", "+y"}, {"teapot_closed.stl", "+y"},
+                              {"spot_flipped.stl", "+y"}};
+  for (const SharedMesh& m : clean)
+    for (const char* height : {"60", "90", "120"}) {
+      test::TempDir dir;
+      const test::CommandResult r = test::run_command(
+          {kCli, "design", (kShared / m.file).string(), "--up", m.up, "--height", height, "-o", dir.file("o"), "-q"});
+      EXPECT_EQ(r.exit_code, 0) << m.file << " at " << height << " mm:\n" << r.err << r.out;
+    }
+}
+
+// Every broken mesh gets a clear error naming the file, or a reported repair; no crash.
+TEST(DesignCommand, EveryBrokenSharedMeshGetsAClearErrorOrARepair) {
+  if (!fs::exists(kShared)) GTEST_SKIP() << "shared meshes absent";
+  for (const char* f : {"bunny_zipper.stl", "utah_teapot_newell.stl", "owl_bottom_t10k_49884.stl", "spot_holes.stl",
+                        "spot_defects.stl", "spot_overlap.stl", "spot_flipped.stl"}) {
+    test::TempDir dir;
+    const test::CommandResult r =
+        test::run_command({kCli, "design", (kShared / f).string(), "--height", "80", "-o", dir.file("o")});
+    EXPECT_LT(r.exit_code, 128) << f << " crashed:\n" << r.err;
+    if (r.exit_code == 0) {
+      EXPECT_NE(r.err.find("repaired"), std::string::npos) << f;
+    } else {
+      EXPECT_EQ(r.exit_code, 4) << f << ":\n" << r.err;
+      EXPECT_NE(r.err.find(f), std::string::npos) << f << ":\n" << r.err;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace rolypoly::cli
