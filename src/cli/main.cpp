@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   CommandContext context;
   add_design_command(app, context);
   add_gcode_stats_command(app, context);
+  add_printers_command(app, context);
+  add_print_command(app, context);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
