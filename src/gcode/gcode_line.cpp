@@ -1,5 +1,7 @@
 #include "gcode/gcode_line.h"
 
+#include <cstring>
+
 #include <fast_float/fast_float.h>
 
 namespace rolypoly::gcode {
@@ -31,16 +33,17 @@ bool takes_text(char letter, int number) {
 // later sum finite.
 constexpr double kMaxMagnitude = 1e12;
 
+// Writes straight into the caller's GcodeLine (no copy of its 26 values per line).
 struct Parser {
   std::string_view s;
+  GcodeLine& out;
   std::size_t i = 0;
-  GcodeLine out;
 
-  GcodeLine fail(const char* message, std::size_t at) {
+  bool fail(const char* message, std::size_t at) {
     out.kind = LineKind::kError;
     out.error = message;
     out.error_column = at + 1;
-    return out;
+    return false;
   }
 
   void skip_spaces() {
@@ -65,20 +68,48 @@ struct Parser {
       ++i;
     }
     const std::size_t digits_start = i;
-    std::size_t digits = 0;
-    while (i < s.size() && is_digit(s[i])) ++i, ++digits;
-    if (i < s.size() && s[i] == '.') {
-      ++i;
-      while (i < s.size() && is_digit(s[i])) ++i, ++digits;
+    std::size_t digits = 0, fraction_digits = 0;
+    std::uint64_t mantissa = 0;
+    while (i < s.size() && is_digit(s[i])) {
+      mantissa = mantissa * 10 + static_cast<unsigned>(s[i] - '0');
+      ++i, ++digits;
+      if (digits > 15) break;
     }
-    if (digits == 0) {
-      i = start;
-      return false;
+    if (digits <= 15 && i < s.size() && s[i] == '.') {
+      ++i;
+      while (i < s.size() && is_digit(s[i])) {
+        mantissa = mantissa * 10 + static_cast<unsigned>(s[i] - '0');
+        ++i, ++digits, ++fraction_digits;
+        if (digits > 15) break;
+      }
     }
     double v = 0.0;
-    const auto r = fast_float::from_chars(s.data() + digits_start, s.data() + i, v,
-                                          fast_float::chars_format::fixed);
-    if (r.ptr != s.data() + i || !(v <= kMaxMagnitude)) {
+    if (digits <= 15 && (i >= s.size() || (!is_digit(s[i]) && s[i] != '.'))) {
+      if (digits == 0) {
+        i = start;
+        return false;
+      }
+      // Clinger's fast path: an integer below 2^53 divided by an exact power of ten is
+      // correctly rounded (W. D. Clinger, "How to read floating point numbers accurately",
+      // PLDI 1990).
+      static constexpr double kPow10[] = {1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                          1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
+      v = static_cast<double>(mantissa) / kPow10[fraction_digits];
+    } else {
+      // Long numbers: finish the scan and let fast_float round them.
+      while (i < s.size() && is_digit(s[i])) ++i;
+      if (i < s.size() && s[i] == '.') {
+        ++i;
+        while (i < s.size() && is_digit(s[i])) ++i;
+      }
+      const auto r = fast_float::from_chars(s.data() + digits_start, s.data() + i, v,
+                                            fast_float::chars_format::fixed);
+      if (r.ptr != s.data() + i) {
+        i = start;
+        return false;
+      }
+    }
+    if (!(v <= kMaxMagnitude)) {
       i = start;
       return false;
     }
@@ -100,19 +131,37 @@ struct Parser {
   // Where the command part ends: the first ';' outside a quoted string. Also finds the
   // checksum '*' (the last one outside quotes, followed by digits and spaces only).
   std::size_t command_end(std::size_t& star) const {
-    bool quoted = false;
     star = std::string_view::npos;
-    for (std::size_t k = 0; k < s.size(); ++k) {
-      const char c = s[k];
-      if (c == '"') quoted = !quoted;
-      if (quoted) continue;
-      if (c == ';') return k;
-      if (c == '*') star = k;
+    const char* const b = s.data();
+    const void* semi = std::memchr(b, ';', s.size());
+    std::size_t end = semi ? static_cast<std::size_t>(static_cast<const char*>(semi) - b) : s.size();
+    // Quoted strings are rare (M862.3 P "MK3S"): only then scan byte by byte.
+    if (end > 0 && std::memchr(b, '"', end) != nullptr) {
+      bool quoted = false;
+      end = s.size();
+      for (std::size_t k = 0; k < s.size(); ++k) {
+        const char c = s[k];
+        if (c == '"') quoted = !quoted;
+        if (quoted) continue;
+        if (c == ';') {
+          end = k;
+          break;
+        }
+        if (c == '*') star = k;
+      }
+      return end;
     }
-    return s.size();
+    if (end > 0) {
+      // The checksum is the last '*'.
+      for (const void* p = std::memchr(b, '*', end); p != nullptr;) {
+        star = static_cast<std::size_t>(static_cast<const char*>(p) - b);
+        p = std::memchr(b + star + 1, '*', end - star - 1);
+      }
+    }
+    return end;
   }
 
-  GcodeLine parse() {
+  bool parse() {
     // A trailing '\r' (CRLF files) is not part of the line.
     while (!s.empty() && (s.back() == '\r' || s.back() == '\n')) s.remove_suffix(1);
 
@@ -139,7 +188,7 @@ struct Parser {
     s = s.substr(0, body_end);
 
     skip_spaces();
-    if (i >= s.size()) return out;  // empty or comment only
+    if (i >= s.size()) return true;  // empty or comment only
 
     // Optional line number of the serial protocol.
     if ((s[i] == 'N' || s[i] == 'n') && i + 1 < s.size() && is_digit(s[i + 1])) {
@@ -148,7 +197,7 @@ struct Parser {
       if (!unsigned_integer(n)) return fail("line number too large", i);
       out.line_number = n;
       skip_spaces();
-      if (i >= s.size()) return out;
+      if (i >= s.size()) return true;
     }
 
     const std::size_t word_start = i;
@@ -163,7 +212,7 @@ struct Parser {
     return extended(word_start);
   }
 
-  GcodeLine command(std::size_t word_start) {
+  bool command(std::size_t word_start) {
     out.kind = LineKind::kCommand;
     out.letter = to_upper(s[i]);
     ++i;
@@ -181,15 +230,15 @@ struct Parser {
     }
     if (takes_text(out.letter, out.number)) {
       out.text = trim(s.substr(i));
-      return out;
+      return true;
     }
     return parameters();
   }
 
-  GcodeLine parameters() {
+  bool parameters() {
     for (;;) {
       skip_spaces();
-      if (i >= s.size()) return out;
+      if (i >= s.size()) return true;
       const char c = s[i];
       if (!is_letter(c)) {
         if (static_cast<unsigned char>(c) >= 0x80 || static_cast<unsigned char>(c) < 0x20) {
@@ -235,7 +284,7 @@ struct Parser {
   }
 
   // Klipper-style: an upper-case word of letters, digits and '_' (START_PRINT, SET_FAN).
-  GcodeLine extended(std::size_t word_start) {
+  bool extended(std::size_t word_start) {
     std::size_t k = i;
     bool has_lower = false;
     while (k < s.size() && (is_letter(s[k]) || is_digit(s[k]) || s[k] == '_')) {
@@ -253,16 +302,17 @@ struct Parser {
         return fail("not G-code text (binary or non-ASCII byte)", k);
       }
     }
-    return out;
+    return true;
   }
 };
 
 }  // namespace
 
 GcodeLine parse_gcode_line(std::string_view text) {
-  Parser p;
-  p.s = text;
-  return p.parse();
+  GcodeLine out;
+  Parser p{text, out};
+  p.parse();
+  return out;
 }
 
 }  // namespace rolypoly::gcode
