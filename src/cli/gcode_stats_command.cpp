@@ -26,16 +26,16 @@ struct GcodeStatsArgs {
   bool quiet = false;
 };
 
-nlohmann::json vec_json(const Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+nlohmann::ordered_json vec_json(const Vec3& v) { return nlohmann::ordered_json::array({v.x(), v.y(), v.z()}); }
 
-nlohmann::json mat_json(const Mat3& m) {
-  nlohmann::json rows = nlohmann::json::array();
+nlohmann::ordered_json mat_json(const Mat3& m) {
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (int i = 0; i < 3; ++i) rows.push_back({m(i, 0), m(i, 1), m(i, 2)});
   return rows;
 }
 
-nlohmann::json totals_json(const gcode::FeatureTotals& t, double density) {
-  nlohmann::json j;
+nlohmann::ordered_json totals_json(const gcode::FeatureTotals& t, double density) {
+  nlohmann::ordered_json j;
   j["volume_mm3"] = t.volume.zeroth;
   j["filament_mm"] = t.filament_mm;
   j["path_mm"] = t.path_mm;
@@ -67,9 +67,9 @@ std::string duration_text(double s) {
   return fmt::format("{}m {:02}s", m, sec);
 }
 
-nlohmann::json report_json(const gcode::ExtrusionReport& r, const GcodeStatsArgs& args) {
+nlohmann::ordered_json report_json(const gcode::ExtrusionReport& r, const GcodeStatsArgs& args) {
   const double rho = args.density_g_cm3;
-  nlohmann::json j;
+  nlohmann::ordered_json j;
   j["file"] = args.path;
   j["slicer"] = r.slicer;
   j["flavor"] = r.flavor;
@@ -80,30 +80,30 @@ nlohmann::json report_json(const gcode::ExtrusionReport& r, const GcodeStatsArgs
   j["lines"] = r.lines;
   j["layers"] = r.layers;
   j["moves"] = r.moves;
-  j["estimated_time_s"] = r.estimated_time_s ? nlohmann::json(*r.estimated_time_s) : nullptr;
-  j["footer_filament_mm"] = r.footer_filament_mm ? nlohmann::json(*r.footer_filament_mm) : nullptr;
+  j["estimated_time_s"] = r.estimated_time_s ? nlohmann::ordered_json(*r.estimated_time_s) : nullptr;
+  j["footer_filament_mm"] = r.footer_filament_mm ? nlohmann::ordered_json(*r.footer_filament_mm) : nullptr;
   j["footer_filament_cm3"] =
-      r.footer_filament_cm3 ? nlohmann::json(*r.footer_filament_cm3) : nullptr;
+      r.footer_filament_cm3 ? nlohmann::ordered_json(*r.footer_filament_cm3) : nullptr;
   j["model"] = totals_json(r.model_total, rho);
   if (r.model_total.moves > 0) {
     j["model"]["bounds_mm"] = {{"min", vec_json(r.model_min)}, {"max", vec_json(r.model_max)}};
   }
   j["excluded"] = totals_json(r.excluded_total, rho);
-  nlohmann::json classes = nlohmann::json::object();
+  nlohmann::ordered_json classes = nlohmann::ordered_json::object();
   for (std::size_t c = 0; c < gcode::kFeatureClassCount; ++c) {
     if (r.by_class[c].moves == 0) continue;
     classes[std::string(gcode::to_string(static_cast<gcode::FeatureClass>(c)))] =
         totals_json(r.by_class[c], rho);
   }
   j["classes"] = classes;
-  nlohmann::json objects = nlohmann::json::array();
+  nlohmann::ordered_json objects = nlohmann::ordered_json::array();
   for (const auto& [object, features] : r.by_object_and_feature) {
-    nlohmann::json o;
+    nlohmann::ordered_json o;
     o["name"] = object;
     gcode::FeatureTotals model, excluded;
-    nlohmann::json fs = nlohmann::json::array();
+    nlohmann::ordered_json fs = nlohmann::ordered_json::array();
     for (const auto& [feature, t] : features) {
-      nlohmann::json f = totals_json(t, rho);
+      nlohmann::ordered_json f = totals_json(t, rho);
       const gcode::FeatureClass cls = gcode::classify_feature(feature);
       f["label"] = feature;
       f["class"] = std::string(gcode::to_string(cls));
