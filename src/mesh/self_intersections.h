@@ -25,9 +25,15 @@ struct SelfIntersections {
 // Pairs of triangles that intersect other than where they are adjacent: triangles that
 // share a vertex may only meet there, triangles that share an edge only along it (so two
 // that fold onto each other across their edge, coplanar, intersect). Exact predicates
-// (CGAL's Epick kernel); candidates from box_self_intersection_d.
+// (CGAL's Epick kernel).
+// Where candidate pairs (triangles whose boxes overlap) come from: kAuto uses a uniform
+// grid when the triangles are of similar size and CGAL's box_self_intersection_d sweep
+// otherwise; kSweep always sweeps (tests compare the two).
+enum class CandidateSearch { kAuto, kSweep };
+
 // Precondition: no triangle is degenerate (repeated index or collinear corners).
 SelfIntersections find_self_intersections(const std::vector<Vec3>& vertices,
-                                          const std::vector<Triangle>& triangles);
+                                          const std::vector<Triangle>& triangles,
+                                          CandidateSearch search = CandidateSearch::kAuto);
 
 }  // namespace rolypoly::mesh
