@@ -106,6 +106,7 @@ void Emulator::run() {
   std::string line_buf;  // the line being assembled
   std::deque<std::string> queue;
   std::string tx;
+  std::deque<std::pair<double, std::string>> delayed;  // replies waiting out the latency
   long last_n = 0;
   double rx_clock = now_ms(), tx_clock = now_ms();
   bool executing = false, killed = false, heating = false;
@@ -124,7 +125,11 @@ void Emulator::run() {
       s[rng() % (s.size() - 1)] = static_cast<char>(0x80 | (rng() & 0x7f));
       count(&EmulatorCounts::corrupt_to_host);
     }
-    tx += s;
+    if (config_.reply_latency_ms > 0) {
+      delayed.emplace_back(now_ms() + config_.reply_latency_ms, std::move(s));
+    } else {
+      tx += s;
+    }
   };
   auto temps = [&] {
     return fmt::format("T:{:.1f} /{:.1f} B:{:.1f} /{:.1f} @:0 B@:0", hotend, hotend_target, bed,
@@ -373,6 +378,10 @@ void Emulator::run() {
     }
 
     // The wire back to the host.
+    while (!delayed.empty() && delayed.front().first <= now) {
+      tx += delayed.front().second;
+      delayed.pop_front();
+    }
     if (!tx.empty()) {
       std::size_t allowed = tx.size();
       if (bytes_per_ms > 0) {
@@ -392,7 +401,7 @@ void Emulator::run() {
 
     if (!progressed) {
       pollfd p{master_fd_, POLLIN, 0};
-      const bool waiting_on_wire = bytes_per_ms > 0 || !tx.empty() || executing;
+      const bool waiting_on_wire = bytes_per_ms > 0 || !tx.empty() || executing || !delayed.empty();
       const int r = ::poll(&p, 1, waiting_on_wire ? 0 : 1);
       if (r > 0 && (p.revents & POLLHUP)) {
         sleep_us(2000);  // no host has the port open

@@ -35,6 +35,7 @@ struct EmulatorConfig {
   int rx_buffer_bytes = 128;     // AVR Marlin receive ring
   int baud = 0;                  // 0: no wire emulation; else 10 bits a byte each way
   double command_time_ms = 0;    // execution time of each command
+  double reply_latency_ms = 0;   // replies leave this much later (USB frames, firmware loop)
   int heat_time_ms = 0;          // M109/M190 duration, reporting temperatures each second
   bool advanced_ok = false;      // "ok N<n> P<p> B<b>"
   bool autoreport_temp = false;  // Cap:AUTOREPORT_TEMP
