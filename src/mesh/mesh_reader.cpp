@@ -55,7 +55,8 @@ std::string_view sniff_mesh_format(std::string_view bytes) {
 
 Result<TriangleMesh> read_mesh_from_memory(std::string_view bytes, std::string_view format,
                                            std::string_view name_for_errors,
-                                           const ReadLimits& limits) {
+                                           const ReadLimits& caller_limits) {
+  const ReadLimits limits = detail::effective_limits(caller_limits);
   if (bytes.size() > limits.max_file_bytes) {
     return make_error(ErrorCode::kLimit,
                       fmt::format("the file has {} bytes, more than the limit of {} bytes; "
@@ -94,7 +95,17 @@ Result<TriangleMesh> read_mesh(const std::filesystem::path& path, const ReadLimi
       extension == ".ply" || extension == ".3mf") {
     format = std::string_view(extension).substr(1);
   }
-  return read_mesh_from_memory(*bytes, format, path.string(), limits);
+  Result<TriangleMesh> mesh = read_mesh_from_memory(*bytes, format, path.string(), limits);
+  // A file whose content is plainly another format than its extension says (an OBJ
+  // named .stl) is read as what it is; otherwise the error for its extension stands.
+  if (!mesh && !format.empty() && mesh.error().code == ErrorCode::kParse) {
+    const std::string_view sniffed = sniff_mesh_format(*bytes);
+    if (!sniffed.empty() && sniffed != format) {
+      Result<TriangleMesh> retry = read_mesh_from_memory(*bytes, sniffed, path.string(), limits);
+      if (retry) return retry;
+    }
+  }
+  return mesh;
 }
 
 }  // namespace rolypoly::mesh

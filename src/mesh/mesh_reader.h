@@ -27,7 +27,8 @@
 namespace rolypoly::mesh {
 
 // The format comes from the extension (case-insensitive: .stl .obj .off .ply .3mf) and,
-// for any other extension, from the content.
+// for any other extension, from the content. A file that fails to parse as its extension
+// says but whose content is plainly another format (an OBJ named .stl) is read as that.
 Result<TriangleMesh> read_mesh(const std::filesystem::path& path, const ReadLimits& limits = {});
 
 // `format` is "stl", "obj", "off", "ply" or "3mf" (case-insensitive), or "" to tell it

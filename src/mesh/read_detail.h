@@ -22,6 +22,13 @@ Result<TriangleMesh> parse_off(std::string_view bytes, std::string_view name,
 Result<TriangleMesh> parse_ply(std::string_view bytes, std::string_view name,
                                const ReadLimits& limits);
 
+// The limits the parsers apply: vertex indices are 32-bit, whatever the caller allows.
+inline ReadLimits effective_limits(const ReadLimits& limits) {
+  ReadLimits out = limits;
+  if (out.max_vertices > UINT32_MAX) out.max_vertices = UINT32_MAX;
+  return out;
+}
+
 // True when `bytes` begins like an ASCII STL: "solid", then text with facets.
 bool looks_like_ascii_stl(std::string_view bytes);
 

@@ -486,7 +486,7 @@ Result<std::vector<BuildObject>> read_3mf_objects(std::string_view bytes,
   }
   Result<ZipReader> zip = ZipReader::open(bytes, name_for_errors);
   if (!zip) return zip.error();
-  Reader reader(std::move(*zip), name_for_errors, limits);
+  Reader reader(std::move(*zip), name_for_errors, mesh::detail::effective_limits(limits));
   return reader.run();
 }
 

@@ -36,6 +36,22 @@ TEST(ReadMesh, UnknownExtensionFallsBackToTheContent) {
   }
 }
 
+TEST(ReadMesh, FileNamedForAnotherFormatIsReadAsWhatItIs) {
+  test::TempDir dir;
+  test::write_bytes(dir / "really_an_obj.stl", test::obj_text(test::tetrahedron()));
+  const Result<TriangleMesh> read = read_mesh(dir / "really_an_obj.stl");
+  ASSERT_TRUE(read.ok()) << read.error().describe();
+  EXPECT_EQ(read->triangles, test::tetrahedron().triangles);
+}
+
+TEST(ReadMesh, DamagedFileKeepsTheErrorOfItsExtension) {
+  test::TempDir dir;
+  test::write_bytes(dir / "bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
+  const Result<TriangleMesh> read = read_mesh(dir / "bad.obj");
+  ASSERT_FALSE(read.ok());
+  EXPECT_EQ(read.error().where, (dir / "bad.obj").string() + ":4");
+}
+
 TEST(ReadMesh, SniffingTellsEveryFormat) {
   const TriangleMesh tet = test::tetrahedron();
   EXPECT_EQ(sniff_mesh_format(test::obj_text(tet)), "obj");
