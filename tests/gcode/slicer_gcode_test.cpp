@@ -212,6 +212,57 @@ TEST_F(GcodeSlicers, PrusaSlicerRelativeVolumetricFirmwareRetraction) {
   }
 }
 
+TEST_F(GcodeSlicers, PrusaSlicerObjectLabelsSplitCopies) {
+  SKIP_WITHOUT("prusa-slicer");
+  const auto path = prusa("copies", "--gcode-label-objects --duplicate 2 --fill-density 20% "
+                                    "--skirts 0");
+  ASSERT_TRUE(path);
+  const ExtrusionReport r = measure_ok(*path);
+  ASSERT_EQ(r.by_object_and_feature.size(), 2u);
+  double volumes[2] = {0, 0};
+  Vec3 centres[2];
+  int k = 0;
+  for (const auto& [object, features] : r.by_object_and_feature) {
+    mass::Moments m;
+    for (const auto& [feature, t] : features) {
+      if (is_model(classify_feature(feature))) m += t.volume;
+    }
+    volumes[k] = m.zeroth;
+    centres[k] = m.centroid();
+    ++k;
+  }
+  EXPECT_NEAR(volumes[0] / volumes[1], 1.0, 0.01);
+  EXPECT_NEAR(volumes[0] + volumes[1], r.model_total.volume.zeroth, 1e-6);
+  // The two copies sit side by side, symmetric about the bed centre.
+  EXPECT_NEAR((centres[0] + centres[1]).x() / 2, 100.0, 0.3);
+  EXPECT_NEAR((centres[0] + centres[1]).y() / 2, 100.0, 0.3);
+  EXPECT_GT((centres[0] - centres[1]).norm(), 20.0);
+}
+
+TEST_F(GcodeSlicers, RegionsOfTheCubeShareItsMaterial) {
+  SKIP_WITHOUT("prusa-slicer");
+  const auto path = prusa("halves", "--fill-density 20% --skirts 0");
+  ASSERT_TRUE(path);
+  ReadOptions o;
+  // Two halves of the cube across x = 100 (PrusaSlicer centres it there), and a box above
+  // the top that nothing reaches.
+  o.region_of = box_classifier({{Vec3(80, 80, -1), Vec3(100, 120, 30), 0},
+                                {Vec3(100, 80, -1), Vec3(120, 120, 30), 1},
+                                {Vec3(80, 80, 30), Vec3(120, 120, 40), 2}});
+  const ExtrusionReport r = measure_ok(*path, o);
+  ASSERT_EQ(r.by_region.size(), 2u);  // region 2 never received material
+  const double left = model_sum(r.by_region[0]).volume.zeroth;
+  const double right = model_sum(r.by_region[1]).volume.zeroth;
+  EXPECT_NEAR(left / right, 1.0, 0.03);
+  EXPECT_NEAR(left + right, r.model_total.volume.zeroth, 1e-6 * r.model_total.volume.zeroth);
+  EXPECT_NEAR(model_sum(r.outside_regions).volume.zeroth, 0.0, 1e-9);
+  const auto sparse = static_cast<std::size_t>(FeatureClass::kSparseInfill);
+  EXPECT_NEAR(r.by_region[0][sparse].volume.zeroth / r.by_region[1][sparse].volume.zeroth, 1.0,
+              0.05);
+  EXPECT_LT(model_sum(r.by_region[0]).volume.centroid().x(), 100.0);
+  EXPECT_GT(model_sum(r.by_region[1]).volume.centroid().x(), 100.0);
+}
+
 TEST_F(GcodeSlicers, CuraEngineCubeMatchesItsTotalsAndCentre) {
   SKIP_WITHOUT("CuraEngine");
   // Lines at 20 %: 0.4 mm × 100 / 20.
