@@ -223,7 +223,9 @@ void Protocol::handle_line(std::string_view line, TimeMs now) {
       emit({EventKind::kFailed, failure_.message()});
       return;
     case ReplyKind::kBusy:
-      last_progress_ = now;
+      // "wait" means the queue is empty: with lines in flight their oks were lost, so it is
+      // no keepalive; "busy:" is.
+      if (r.text != "wait") last_progress_ = now;
       emit({EventKind::kBusy, std::string(r.text)});
       break;
     case ReplyKind::kTemperature: {
@@ -293,6 +295,13 @@ void Protocol::handle_line(std::string_view line, TimeMs now) {
 
 void Protocol::handle_ok(const Reply& reply, TimeMs now) {
   ++counters_.oks;
+  // Klipper answers M115 on its ok line: "ok FIRMWARE_NAME:Klipper FIRMWARE_VERSION:...".
+  if (const std::size_t fw = reply.text.find("FIRMWARE_NAME:"); fw != std::string_view::npos) {
+    std::string_view name = reply.text.substr(fw + 14);
+    name = name.substr(0, std::min(name.find(" FIRMWARE_VERSION"), name.find(" SOURCE_CODE_URL")));
+    firmware_.name = std::string(name);
+    apply_firmware_defaults();
+  }
   probes_in_a_row_ = 0;
   last_progress_ = now;
   const bool with_temperatures = reply.temperatures.any();
@@ -443,8 +452,8 @@ void Protocol::tick(TimeMs now) {
     if (now - last_progress_ >= limit) {
       if (probes_in_a_row_ >= config_.max_probes) {
         fail(StatusCode::kTimeout,
-             fmt::format("the printer stopped answering: no ok for {} s after {} probes",
-                         (now - last_progress_) / 1000 + limit / 1000 * probes_in_a_row_,
+             fmt::format("the printer stopped answering: no ok in {:.0f} s, {} probes unanswered",
+                         static_cast<double>(limit) * (probes_in_a_row_ + 1) / 1000.0,
                          probes_in_a_row_));
         return;
       }
