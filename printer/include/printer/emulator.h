@@ -7,9 +7,13 @@
 
 #include <atomic>
 #include <cstdint>
+#include <deque>
 #include <mutex>
+#include <random>
 #include <string>
+#include <string_view>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "printer/status.h"
@@ -56,6 +60,50 @@ struct EmulatorCounts {
   }
 };
 
+// The printer itself, with no I/O: bytes arrive off the wire (receive), time passes (step),
+// replies leave (take_output). The pty Emulator drives it in real time; tests can drive it
+// in virtual time.
+class MarlinModel {
+ public:
+  explicit MarlinModel(const EmulatorConfig& config);
+  // Bytes off the wire, one at a time into the receive buffer (lost when it is full), which
+  // the firmware drains between bytes while its queue has room.
+  void receive(std::string_view bytes, double now_ms);
+  // Executes what is due; returns whether anything happened.
+  bool step(double now_ms);
+  // Replies whose latency has passed.
+  std::string take_output(double now_ms);
+  bool disconnected() const { return disconnected_; }
+  bool busy() const { return executing_ || !delayed_.empty(); }
+  const std::vector<std::string>& executed() const { return executed_; }
+  const EmulatorCounts& counts() const { return counts_; }
+
+ private:
+  bool chance(double p);
+  void send(std::string line, double now);
+  void send_ok(double now);
+  void request_resend(const char* why, double now);
+  void kill(double now);
+  void drain(double now);
+  void process_line(std::string line, double now);
+  void finish(const std::string& command, double now);
+  std::string temperatures() const;
+
+  EmulatorConfig config_;
+  std::mt19937 rng_;
+  std::string rx_ring_, line_buf_;
+  std::deque<std::string> queue_;
+  std::deque<std::pair<double, std::string>> delayed_;
+  long last_n_ = 0;
+  bool executing_ = false, killed_ = false, heating_ = false, disconnected_ = false;
+  double exec_end_ = 0, next_report_ = 0, autoreport_ms_ = 0, next_autoreport_ = 0;
+  long executed_count_ = 0;
+  double hotend_ = 20, hotend_target_ = 0, bed_ = 20, bed_target_ = 0;
+  long reset_after_, disconnect_after_, fatal_after_;
+  std::vector<std::string> executed_;
+  EmulatorCounts counts_;
+};
+
 class Emulator {
  public:
   explicit Emulator(EmulatorConfig config = {});
@@ -77,13 +125,12 @@ class Emulator {
   void run();
 
   EmulatorConfig config_;
+  MarlinModel model_;
   int master_fd_ = -1;
   std::string slave_path_;
   std::thread thread_;
   std::atomic<bool> stop_{false};
-  mutable std::mutex mutex_;
-  std::vector<std::string> executed_;
-  EmulatorCounts counts_;
+  mutable std::mutex mutex_;  // guards model_
 };
 
 }  // namespace rolypoly::printer
