@@ -35,8 +35,8 @@ bool same_winding(const Triangle& a, const Triangle& b) {
 }
 
 struct Group {
-  std::uint32_t first;     // the first triangle on these vertices
-  std::int32_t net = 0;    // copies winding like `first` minus copies winding the other way
+  std::uint32_t first;   // the first triangle on these vertices
+  std::int32_t net = 0;  // copies winding like `first` minus copies winding the other way
   std::uint32_t size = 0;
   bool kept = false;
 };

@@ -1,7 +1,6 @@
 #include "mesh/orient.h"
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -95,27 +94,34 @@ OrientationResult orient_shells(const std::vector<Vec3>& vertices, std::vector<T
   const std::size_t count = shells.count();
   shells.closed.assign(count, 1);
   for (const EdgeRef& e : topo.boundary_edges) shells.closed[shells.shell_of[e.triangle]] = 0;
-  for (const std::uint32_t t : topo.nonmanifold_edge_triangles) shells.closed[shells.shell_of[t]] = 0;
+  for (const std::uint32_t t : topo.nonmanifold_edge_triangles)
+    shells.closed[shells.shell_of[t]] = 0;
 
-  // Signed volume of each shell about the mesh's box centre (divergence theorem).
+  // Volumes and winding numbers only need signs: work in coordinates relative to the
+  // mesh's box, centred and scaled to [-1, 1], so that no size of model overflows them.
   Box all;
+  for (const Triangle& t : triangles)
+    for (const std::uint32_t v : t) all.grow(vertices[v]);
+  const Vec3 origin = 0.5 * all.min + 0.5 * all.max;
+  const double half = (0.5 * all.max - 0.5 * all.min).maxCoeff();
+  std::vector<Vec3> unit(vertices.size(), Vec3::Zero());
+  for (const Triangle& t : triangles)
+    for (const std::uint32_t v : t) unit[v] = (0.5 * vertices[v] - 0.5 * origin) / (0.5 * half);
+
+  // Signed volume of each shell about the box centre (divergence theorem).
   std::vector<Box> box(count);
   std::vector<std::vector<std::uint32_t>> members(count);
+  std::vector<double> volume(count, 0.0);
   for (std::uint32_t t = 0; t < n; ++t) {
     const std::uint32_t s = shells.shell_of[t];
     members[s].push_back(t);
-    for (const std::uint32_t v : triangles[t]) box[s].grow(vertices[v]);
-  }
-  for (const Box& b : box) {
-    all.grow(b.min);
-    all.grow(b.max);
-  }
-  const Vec3 origin = 0.5 * (all.min + all.max);
-  std::vector<double> volume(count, 0.0);
-  for (std::uint32_t t = 0; t < n; ++t) {
-    const Vec3 a = vertices[triangles[t][0]] - origin, b = vertices[triangles[t][1]] - origin,
-               c = vertices[triangles[t][2]] - origin;
-    volume[shells.shell_of[t]] += a.dot(b.cross(c)) / 6.0;
+    const Vec3& a = unit[triangles[t][0]];
+    const Vec3& b = unit[triangles[t][1]];
+    const Vec3& c = unit[triangles[t][2]];
+    box[s].grow(a);
+    box[s].grow(b);
+    box[s].grow(c);
+    volume[s] += a.dot(b.cross(c)) / 6.0;
   }
 
   // Nesting depth: closed shells whose winding number around a point of this shell is ±1.
@@ -127,7 +133,7 @@ OrientationResult orient_shells(const std::vector<Vec3>& vertices, std::vector<T
   if (closed_shells.size() > 1) {
     for (std::uint32_t s = 0; s < count && budget > 0; ++s) {
       const Triangle& t = triangles[first_of_shell[s]];
-      const Vec3 q = (vertices[t[0]] + vertices[t[1]] + vertices[t[2]]) / 3.0;
+      const Vec3 q = (unit[t[0]] + unit[t[1]] + unit[t[2]]) / 3.0;
       for (const std::uint32_t c : closed_shells) {
         if (c == s || !box[c].contains(q)) continue;
         if (members[c].size() > budget) {
@@ -135,18 +141,16 @@ OrientationResult orient_shells(const std::vector<Vec3>& vertices, std::vector<T
           break;
         }
         budget -= members[c].size();
-        if (std::abs(winding_number(vertices, triangles, members[c], q)) > 0.5)
-          ++out.nesting_depth[s];
+        if (std::abs(winding_number(unit, triangles, members[c], q)) > 0.5) ++out.nesting_depth[s];
       }
     }
   }
 
   // Turn over closed shells whose volume has the wrong sign. An open shell has no
   // inside to point away from, and neither has a closed one without volume.
-  const double extent = (all.max - all.min).maxCoeff();
-  const double negligible = 1e-12 * extent * extent * extent;
+  constexpr double kNegligible = 1e-12;  // of the box's volume, 8 here
   for (std::uint32_t s = 0; s < count; ++s) {
-    if (!shells.closed[s] || !(std::abs(volume[s]) > negligible)) continue;
+    if (!shells.closed[s] || !(std::abs(volume[s]) > kNegligible)) continue;
     const bool want_positive = out.nesting_depth[s] % 2 == 0;
     if ((volume[s] > 0) == want_positive) continue;
     for (const std::uint32_t t : members[s]) flip(triangles[t]);

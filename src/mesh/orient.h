@@ -19,12 +19,12 @@ struct Shells {
 };
 
 struct OrientationResult {
-  Shells shells;                           // components over manifold edges
-  std::vector<std::uint32_t> reoriented;   // triangles turned to agree with their shell
-  std::size_t conflicting_edges = 0;       // still inconsistent: the shell is not orientable
+  Shells shells;                                  // components over manifold edges
+  std::vector<std::uint32_t> reoriented;          // triangles turned to agree with their shell
+  std::size_t conflicting_edges = 0;              // still inconsistent: the shell is not orientable
   std::vector<std::uint32_t> conflict_triangles;  // one triangle per conflicting edge
-  std::vector<std::uint32_t> inverted;     // shells turned over as a whole
-  std::vector<std::uint32_t> nesting_depth;  // per shell: closed shells around it
+  std::vector<std::uint32_t> inverted;            // shells turned over as a whole
+  std::vector<std::uint32_t> nesting_depth;       // per shell: closed shells around it
 };
 
 // Reorients `triangles` in place: within each shell the minority agrees with the majority

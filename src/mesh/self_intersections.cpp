@@ -224,7 +224,8 @@ bool for_each_grid_candidate(const std::vector<TriangleBox>& boxes,
   }
   std::nth_element(extent.begin(), extent.begin() + n / 2, extent.end());
   double h = 2.0 * extent[n / 2];
-  for (int d = 0; d < 3; ++d) h = std::max(h, (hi[d] - lo[d]) / static_cast<double>(kAxisCells - 2));
+  for (int d = 0; d < 3; ++d)
+    h = std::max(h, (hi[d] - lo[d]) / static_cast<double>(kAxisCells - 2));
   if (!(h > 0) || !std::isfinite(h)) return false;
   const double inv = 1.0 / h;
   std::int64_t last[3];
@@ -291,7 +292,9 @@ bool for_each_grid_candidate(const std::vector<TriangleBox>& boxes,
         entries[fill[mix(key) & (buckets - 1)]++] =
             Entry{{b.min_coord(0), b.min_coord(1), b.min_coord(2)},
                   {b.max_coord(0), b.max_coord(1), b.max_coord(2)},
-                  triangles[b.id()], b.id(), key};
+                  triangles[b.id()],
+                  b.id(),
+                  key};
       });
     }
   }

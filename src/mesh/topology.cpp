@@ -30,10 +30,10 @@ VertexStars build_stars(std::size_t vertex_count, const std::vector<Triangle>& t
 }
 
 struct StarEdge {
-  std::uint32_t other;     // the edge's other vertex
+  std::uint32_t other;  // the edge's other vertex
   std::uint32_t triangle;
-  std::uint8_t edge;       // edge index in the triangle
-  bool from_here;          // the triangle runs the edge away from the star's vertex
+  std::uint8_t edge;  // edge index in the triangle
+  bool from_here;     // the triangle runs the edge away from the star's vertex
 };
 
 std::uint32_t find_root(std::vector<std::uint32_t>& parent, std::uint32_t i) {

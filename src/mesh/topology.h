@@ -28,7 +28,7 @@ struct MeshTopology {
   std::vector<EdgeRef> boundary_edges;     // edges with one triangle
   std::vector<EdgeRef> nonmanifold_edges;  // edges with three or more, one reference each
   std::vector<std::uint32_t> nonmanifold_edge_triangles;  // every triangle on such an edge
-  std::size_t inconsistent_edges = 0;      // manifold edges run the same way by both triangles
+  std::size_t inconsistent_edges = 0;  // manifold edges run the same way by both triangles
   std::vector<std::uint32_t> nonmanifold_vertices;  // several fans meet there
   // Parts: triangles joined through shared edges, manifold or not, numbered in order of
   // their first triangle; kNoTriangle for triangles left out of parts.

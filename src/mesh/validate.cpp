@@ -132,17 +132,28 @@ std::string join_and(const std::vector<std::string>& parts) {
 
 const char* to_string(DefectKind kind) {
   switch (kind) {
-    case DefectKind::kNonFinite: return "non-finite or missing vertex";
-    case DefectKind::kDuplicateVertices: return "duplicate vertices";
-    case DefectKind::kDegenerateTriangle: return "degenerate triangle";
-    case DefectKind::kDuplicateTriangle: return "duplicate triangle";
-    case DefectKind::kOpenBoundary: return "open boundary";
-    case DefectKind::kNonManifoldEdge: return "non-manifold edge";
-    case DefectKind::kNonManifoldVertex: return "non-manifold vertex";
-    case DefectKind::kInconsistentOrientation: return "inconsistent orientation";
-    case DefectKind::kInverted: return "inverted";
-    case DefectKind::kSelfIntersection: return "self-intersection";
-    case DefectKind::kSeveralShells: return "several shells";
+    case DefectKind::kNonFinite:
+      return "non-finite or missing vertex";
+    case DefectKind::kDuplicateVertices:
+      return "duplicate vertices";
+    case DefectKind::kDegenerateTriangle:
+      return "degenerate triangle";
+    case DefectKind::kDuplicateTriangle:
+      return "duplicate triangle";
+    case DefectKind::kOpenBoundary:
+      return "open boundary";
+    case DefectKind::kNonManifoldEdge:
+      return "non-manifold edge";
+    case DefectKind::kNonManifoldVertex:
+      return "non-manifold vertex";
+    case DefectKind::kInconsistentOrientation:
+      return "inconsistent orientation";
+    case DefectKind::kInverted:
+      return "inverted";
+    case DefectKind::kSelfIntersection:
+      return "self-intersection";
+    case DefectKind::kSeveralShells:
+      return "several shells";
   }
   return "unknown defect";
 }
@@ -229,14 +240,15 @@ ValidatedMesh validate_and_repair(TriangleMesh soup, const ValidationOptions& op
   if (!cleaned.degenerate.empty()) {
     const auto ids = to_input(cleaned.degenerate, welded_input);
     r.defects.push_back({DefectKind::kDegenerateTriangle, ids.size(), list_triangles(ids), true});
-    r.repairs.push_back(fmt::format("removed {}", plural(ids.size(), "degenerate triangle",
-                                                         "degenerate triangles")));
+    r.repairs.push_back(fmt::format(
+        "removed {}", plural(ids.size(), "degenerate triangle", "degenerate triangles")));
   }
   if (!cleaned.duplicate.empty()) {
     const auto ids = to_input(cleaned.duplicate, welded_input);
     r.defects.push_back({DefectKind::kDuplicateTriangle, ids.size(), list_triangles(ids), true});
-    r.repairs.push_back(fmt::format("removed {}", plural(cleaned.removed_duplicates,
-                                                         "duplicate triangle", "duplicate triangles")));
+    r.repairs.push_back(fmt::format(
+        "removed {}",
+        plural(cleaned.removed_duplicates, "duplicate triangle", "duplicate triangles")));
   }
   std::vector<Triangle> triangles;
   std::vector<std::uint32_t> input_of;  // output triangle → input triangle
@@ -284,8 +296,7 @@ ValidatedMesh validate_and_repair(TriangleMesh soup, const ValidationOptions& op
     const auto ids = to_input(orient.reoriented, input_of);
     r.defects.push_back(
         {DefectKind::kInconsistentOrientation, ids.size(), list_triangles(ids), true});
-    r.repairs.push_back(
-        fmt::format("reoriented {}", plural(ids.size(), "triangle", "triangles")));
+    r.repairs.push_back(fmt::format("reoriented {}", plural(ids.size(), "triangle", "triangles")));
   }
   if (orient.conflicting_edges > 0) {
     const auto ids = to_input(orient.conflict_triangles, input_of);
@@ -299,8 +310,8 @@ ValidatedMesh validate_and_repair(TriangleMesh soup, const ValidationOptions& op
                             ? fmt::format("shell of {} triangles", sizes[0])
                             : fmt::format("shells of {} triangles", list_indices(sizes));
     r.defects.push_back({DefectKind::kInverted, orient.inverted.size(), where, true});
-    r.repairs.push_back(
-        fmt::format("flipped {}", plural(orient.inverted.size(), "inverted shell", "inverted shells")));
+    r.repairs.push_back(fmt::format(
+        "flipped {}", plural(orient.inverted.size(), "inverted shell", "inverted shells")));
   }
   // Shells as the user sees them: triangles joined through edges, manifold or not. The
   // input's count leaves out triangles without area; when the repairs leave one shell, the
@@ -311,10 +322,11 @@ ValidatedMesh validate_and_repair(TriangleMesh soup, const ValidationOptions& op
     for (const std::uint32_t p : topo.part_of) ++sizes[p];
     std::sort(sizes.begin(), sizes.end(), std::greater<>());
     const bool merged = r.shells <= 1;
-    std::string where = merged ? fmt::format("{} left after removing triangles", plural(r.shells, "shell", "shells"))
+    std::string where = merged ? fmt::format("{} left after removing triangles",
+                                             plural(r.shells, "shell", "shells"))
                                : fmt::format("shells of {} triangles", list_indices(sizes));
-    r.defects.push_back({DefectKind::kSeveralShells, input_parts > 1 ? input_parts : r.shells,
-                         where, merged});
+    r.defects.push_back(
+        {DefectKind::kSeveralShells, input_parts > 1 ? input_parts : r.shells, where, merged});
   }
   report_progress(progress, "validating", 0.5);
 
@@ -323,8 +335,9 @@ ValidatedMesh validate_and_repair(TriangleMesh soup, const ValidationOptions& op
   if (options.check_self_intersections && cleaned.coincident_pairs > 0) {
     std::string where = "coincident triangles ";
     for (std::size_t i = 0; i < cleaned.first_coincident.size() && i < kPlacesShown; ++i)
-      where += fmt::format("{}({}, {})", i ? ", " : "", welded_input[cleaned.first_coincident[i].first],
-                           welded_input[cleaned.first_coincident[i].second]);
+      where +=
+          fmt::format("{}({}, {})", i ? ", " : "", welded_input[cleaned.first_coincident[i].first],
+                      welded_input[cleaned.first_coincident[i].second]);
     if (cleaned.coincident_pairs > kPlacesShown)
       where += fmt::format(" and {} more", cleaned.coincident_pairs - kPlacesShown);
     r.defects.push_back({DefectKind::kSelfIntersection, cleaned.coincident_pairs, where, true});
@@ -370,16 +383,16 @@ ValidatedMesh validate_and_repair(TriangleMesh soup, const ValidationOptions& op
   // 8. Verdict.
   std::vector<std::string> fixes;
   if (topo.boundary_edges.size() > 0)
-    fixes.push_back(fmt::format("close the {} (holes)",
-                                plural(topo.boundary_edges.size(), "boundary edge", "boundary edges")));
+    fixes.push_back(fmt::format("close the {} (holes)", plural(topo.boundary_edges.size(),
+                                                               "boundary edge", "boundary edges")));
   if (topo.nonmanifold_edges.size() > 0)
     fixes.push_back(fmt::format(
         "remove the fins or inner walls at {} (more than two triangles on an edge)",
         plural(topo.nonmanifold_edges.size(), "non-manifold edge", "non-manifold edges")));
   if (topo.nonmanifold_vertices.size() > 0)
-    fixes.push_back(fmt::format("separate or join the surfaces that touch at {}",
-                                plural(topo.nonmanifold_vertices.size(), "non-manifold vertex",
-                                       "non-manifold vertices")));
+    fixes.push_back(fmt::format(
+        "separate or join the surfaces that touch at {}",
+        plural(topo.nonmanifold_vertices.size(), "non-manifold vertex", "non-manifold vertices")));
   if (orient.conflicting_edges > 0)
     fixes.push_back(fmt::format("rebuild the non-orientable part ({} where the surface turns over)",
                                 plural(orient.conflicting_edges, "edge", "edges")));

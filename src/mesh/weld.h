@@ -14,8 +14,8 @@ namespace rolypoly::mesh {
 inline constexpr std::uint32_t kNoVertex = std::numeric_limits<std::uint32_t>::max();
 
 struct WeldResult {
-  std::vector<Vec3> vertices;        // welded positions, in order of first use
-  std::vector<std::uint32_t> remap;  // soup vertex → welded vertex; kNoVertex when unused
+  std::vector<Vec3> vertices;          // welded positions, in order of first use
+  std::vector<std::uint32_t> remap;    // soup vertex → welded vertex; kNoVertex when unused
   std::size_t used_soup_vertices = 0;  // distinct soup vertices referenced by a used triangle
   std::size_t merged() const { return used_soup_vertices - vertices.size(); }
 };

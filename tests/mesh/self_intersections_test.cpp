@@ -18,7 +18,8 @@ TriangleMesh random_soup(std::size_t count, double size, std::uint32_t seed) {
   for (std::size_t t = 0; t < count; ++t) {
     const auto base = static_cast<std::uint32_t>(m.vertices.size());
     const Vec3 c(where(rng), where(rng), where(rng));
-    for (int k = 0; k < 3; ++k) m.vertices.push_back(c + Vec3(offset(rng), offset(rng), offset(rng)));
+    for (int k = 0; k < 3; ++k)
+      m.vertices.push_back(c + Vec3(offset(rng), offset(rng), offset(rng)));
     if (t > 0 && t % 3 == 0)
       m.triangles.push_back({base - 1, base + 1, base + 2});  // shares a vertex
     else
@@ -67,8 +68,8 @@ TEST(SelfIntersections, VertexPushedThroughTheOppositeSideIsFound) {
   sphere.vertices.back() = Vec3(0.3, 0.2, -7.0);  // the north pole, out through the south
   const SelfIntersections grid = find_self_intersections(sphere.vertices, sphere.triangles);
   EXPECT_GT(grid.pairs, 0u);
-  expect_same(grid, find_self_intersections(sphere.vertices, sphere.triangles,
-                                            CandidateSearch::kSweep));
+  expect_same(grid,
+              find_self_intersections(sphere.vertices, sphere.triangles, CandidateSearch::kSweep));
 }
 
 TEST(SelfIntersections, FanThatWindsTwiceAroundItsVertexIntersects) {

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <limits>
 #include <optional>
+#include <random>
 #include <string>
 
 #include "mass/mass_properties.h"
@@ -58,7 +59,8 @@ TriangleMesh unwelded(const TriangleMesh& m) {
 TriangleMesh append(TriangleMesh a, const TriangleMesh& b) {
   const auto base = static_cast<std::uint32_t>(a.vertices.size());
   a.vertices.insert(a.vertices.end(), b.vertices.begin(), b.vertices.end());
-  for (const Triangle& t : b.triangles) a.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  for (const Triangle& t : b.triangles)
+    a.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
   return a;
 }
 
@@ -137,7 +139,8 @@ TEST(Validate, GarbageOnlyIsNotSolid) {
 }
 
 TEST(Weld, StlSoupOfACubeWeldsToEightVertices) {
-  const ValidatedMesh v = validate_and_repair(unwelded(test::box_mesh(Vec3(0, 0, 0), Vec3(1, 2, 3))));
+  const ValidatedMesh v =
+      validate_and_repair(unwelded(test::box_mesh(Vec3(0, 0, 0), Vec3(1, 2, 3))));
   EXPECT_TRUE(v.report.is_solid) << describe(v.report);
   EXPECT_EQ(v.report.output_vertices, 8u);
   EXPECT_EQ(v.report.count(DefectKind::kDuplicateVertices), 36u - 8u);
@@ -170,10 +173,10 @@ TEST(Weld, ToleranceClosesCracksThatExactWeldingLeavesOpen) {
 
 TEST(Validate, DegenerateAndDuplicateTrianglesAreRemoved) {
   TriangleMesh m = test::box_mesh(Vec3(0, 0, 0), Vec3(2, 2, 2));
-  m.vertices.push_back(Vec3(1, 0, 0));   // 8: midpoint of edge 0-1
-  m.triangles.push_back({0, 8, 1});      // collinear: no area
-  m.triangles.push_back({2, 2, 3});      // repeated index
-  m.triangles.push_back(m.triangles[3]); // a copy
+  m.vertices.push_back(Vec3(1, 0, 0));    // 8: midpoint of edge 0-1
+  m.triangles.push_back({0, 8, 1});       // collinear: no area
+  m.triangles.push_back({2, 2, 3});       // repeated index
+  m.triangles.push_back(m.triangles[3]);  // a copy
   const ValidatedMesh v = validate_and_repair(m);
   EXPECT_EQ(v.report.count(DefectKind::kDegenerateTriangle), 2u) << describe(v.report);
   EXPECT_EQ(v.report.count(DefectKind::kDuplicateTriangle), 1u);
@@ -263,8 +266,7 @@ TEST(Validate, BowTieOfTwoTrianglesSharingOnlyAVertexReportsANonManifoldVertex) 
   const ValidatedMesh v = validate_and_repair(m);
   EXPECT_FALSE(v.report.is_solid);
   EXPECT_EQ(v.report.count(DefectKind::kNonManifoldVertex), 1u) << describe(v.report);
-  EXPECT_EQ(find(v.report, DefectKind::kNonManifoldVertex)->where,
-            "vertex at (0.00, 0.00, 0.00)");
+  EXPECT_EQ(find(v.report, DefectKind::kNonManifoldVertex)->where, "vertex at (0.00, 0.00, 0.00)");
   EXPECT_EQ(v.report.count(DefectKind::kSelfIntersection), 0u);
 }
 
@@ -354,6 +356,63 @@ TEST(Validate, ReportsProgressFromZeroToOne) {
   EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
 }
 
+TEST(Validate, RandomGarbageGivesAConsistentReportAndSolidsValidateAgainUnchanged) {
+  // Few vertices on a small integer grid: coincident, collinear and coplanar triangles,
+  // fins, pinches, NaNs and out-of-range indices in every combination.
+  std::mt19937 rng(12345);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::size_t solids = 0;
+  for (int round = 0; round < 500; ++round) {
+    TriangleMesh m;
+    const int nv = static_cast<int>(rng() % 10);
+    for (int i = 0; i < nv; ++i) {
+      Vec3 p(static_cast<double>(rng() % 3), static_cast<double>(rng() % 3),
+             static_cast<double>(rng() % 3));
+      if (rng() % 40 == 0) p.y() = nan;
+      m.vertices.push_back(p);
+    }
+    const int nt = static_cast<int>(rng() % 30);
+    for (int t = 0; t < nt; ++t)
+      m.triangles.push_back({static_cast<std::uint32_t>(rng() % (nv + 1)),
+                             static_cast<std::uint32_t>(rng() % (nv + 1)),
+                             static_cast<std::uint32_t>(rng() % (nv + 1))});
+    if (round % 5 == 0) m = append(m, test::box_mesh(Vec3(0, 0, 0), Vec3(2, 2, 2)));
+
+    const ValidatedMesh v = validate_and_repair(m);
+    const ValidationReport& r = v.report;
+    ASSERT_EQ(r.input_triangles, m.triangles.size());
+    ASSERT_EQ(r.output_triangles, v.mesh.triangles.size());
+    ASSERT_EQ(r.output_vertices, v.mesh.vertices.size());
+    for (const Triangle& t : v.mesh.triangles)
+      for (const std::uint32_t i : t) ASSERT_LT(i, v.mesh.vertices.size());
+    for (const Vec3& p : v.mesh.vertices) ASSERT_TRUE(p.allFinite());
+    ASSERT_EQ(r.is_solid, r.reason.empty()) << describe(r);
+    if (!r.is_solid) continue;
+    ++solids;
+    EXPECT_GT(mass::solid_moments(v.mesh).zeroth, 0.0) << describe(r);
+    const ValidatedMesh again = validate_and_repair(v.mesh);
+    EXPECT_TRUE(again.report.is_solid) << describe(again.report);
+    EXPECT_TRUE(again.report.repairs.empty()) << describe(again.report);
+    EXPECT_EQ(again.mesh.triangles, v.mesh.triangles);
+  }
+  EXPECT_GT(solids, 20u);
+}
+
+TEST(Validate, ExtremeCoordinatesNeitherCrashNorChangeTheVerdict) {
+  for (const double scale : {1e-150, 1e-6, 1e6, 1e150, 1e300}) {
+    const TriangleMesh box =
+        test::box_mesh(Vec3(-scale, -scale, -scale), Vec3(scale, scale, scale));
+    EXPECT_TRUE(validate_and_repair(unwelded(box)).report.is_solid) << scale;
+    const ValidatedMesh inverted = validate_and_repair(reversed(box));
+    EXPECT_TRUE(inverted.report.is_solid) << scale;
+    EXPECT_EQ(inverted.report.count(DefectKind::kInverted), 1u) << scale;
+    EXPECT_EQ(validate_and_repair(inverted.mesh).report.count(DefectKind::kInverted), 0u) << scale;
+    const TriangleMesh m =
+        append(box, test::box_mesh(Vec3(0, 0, 0), Vec3(2 * scale, scale, scale)));
+    EXPECT_GT(validate_and_repair(m).report.count(DefectKind::kSelfIntersection), 0u) << scale;
+  }
+}
+
 // --- The shared test meshes against MANIFEST.md ---------------------------------------
 
 struct Expected {
@@ -412,6 +471,24 @@ INSTANTIATE_TEST_SUITE_P(Validate, SharedMeshes, ::testing::ValuesIn(kManifest),
                              if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
                            return name;
                          });
+
+TEST(ValidateSpeed, Bunny576kTakesWellUnderTwoSecondsOfCpu) {
+#if !defined(__OPTIMIZE__) || defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "timing needs an optimised build without sanitizers";
+#endif
+  const std::filesystem::path path =
+      std::filesystem::path(ROLYPOLY_SHARED_MESHES_DIR) / "bunny_576k.stl";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent";
+  std::optional<TriangleMesh> soup = read_binary_stl(path);
+  ASSERT_TRUE(soup.has_value());
+  // Processor time, so that other jobs on the machine do not count.
+  const std::clock_t start = std::clock();
+  const ValidatedMesh v = validate_and_repair(std::move(*soup));
+  const double seconds = static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
+  RecordProperty("cpu_seconds", std::to_string(seconds));
+  EXPECT_TRUE(v.report.is_solid);
+  EXPECT_LT(seconds, 2.0);
+}
 
 }  // namespace
 }  // namespace rolypoly::mesh
