@@ -23,7 +23,7 @@ struct Sizes {
 // The lattice resolves the shell (spacing ≤ wall, so sample cubes never poke out of U);
 // cells are a whole number of lattice steps, so finer grids bin the very same samples.
 Sizes choose_sizes(const DesignSettings& s, double height_mm, double wall_mm) {
-  double lattice = s.lattice_mm > 0 ? s.lattice_mm : std::clamp(height_mm / 150.0, 0.25, 0.8);
+  double lattice = s.lattice_mm > 0 ? s.lattice_mm : std::clamp(height_mm / 120.0, 0.3, 0.8);
   lattice = std::min(lattice, wall_mm);
   const double target = s.cell_mm > 0 ? s.cell_mm : std::clamp(height_mm / 16.0, 2.0, 10.0);
   const double steps = std::max(1.0, std::round(target / lattice));

@@ -67,6 +67,40 @@ InfillSamples sample_infill(const mesh::TriangleMesh& solid, const Vec3& anchor,
 
   const SurfaceDistance distance(solid);
   const double wall2 = shell.wall_mm * shell.wall_mm;
+  // Bricks of 16³, 8³, 4³ and 2³ lattice points: one query at a brick's centre decides
+  // every point of the brick when the surface is farther than wall + the brick's
+  // half-diagonal (all infill: the brick lies on one side of the surface, and the
+  // candidates are inside) or nearer than wall − half-diagonal (all shell). Only points
+  // near the shell's inner boundary need their own query.
+  const int nz = static_cast<int>(std::ceil((box.max.z() - anchor.z()) / s)) + 1 - k0;
+  struct BrickLevel {
+    int size, bx, by, bz;
+    double radius;
+    std::vector<signed char> state;  // −1 unknown, 0 undecided, 1 all infill, 2 all shell
+  };
+  std::vector<BrickLevel> levels;
+  for (int size : {16, 8, 4, 2}) {
+    BrickLevel l{size, nx / size + 1, ny / size + 1, nz / size + 1, 0.5 * std::sqrt(3.0) * size * s, {}};
+    l.state.assign(static_cast<std::size_t>(l.bx) * l.by * l.bz, -1);
+    levels.push_back(std::move(l));
+  }
+  // 1: infill, 0: shell, −1: not decided by any brick.
+  auto brick_verdict = [&](int i, int j, int k) -> int {
+    for (BrickLevel& l : levels) {
+      const int ib = i / l.size, jb = j / l.size, kb = std::clamp((k - k0) / l.size, 0, l.bz - 1);
+      signed char& state = l.state[(static_cast<std::size_t>(kb) * l.by + jb) * l.bx + ib];
+      if (state < 0) {
+        const double half = 0.5 * (l.size - 1) * s;
+        const Vec3 c(col_x(ib * l.size) + half, col_y(jb * l.size) + half,
+                     anchor.z() + (k0 + kb * l.size + 0.5) * s + half);
+        const double d = std::sqrt(distance.squared_distance(c));
+        state = d - l.radius >= shell.wall_mm ? 1 : (d + l.radius < shell.wall_mm ? 2 : 0);
+      }
+      if (state == 1) return 1;
+      if (state == 2) return 0;
+    }
+    return -1;
+  };
   std::size_t done = 0;
   for (std::size_t begin = 0; begin < crossings.size();) {
     std::size_t end = begin;
@@ -92,6 +126,9 @@ InfillSamples sample_infill(const mesh::TriangleMesh& solid, const Vec3& anchor,
             out.centers.push_back(p);
             continue;
           }
+          const int verdict = brick_verdict(static_cast<int>(column % nx), static_cast<int>(column / nx), k);
+          if (verdict == 1) out.centers.push_back(p);
+          if (verdict >= 0) continue;
           const double d2 = distance.squared_distance(p);
           if (d2 >= wall2) {
             out.centers.push_back(p);
