@@ -16,7 +16,7 @@
 
 #include "mesh/triangle_mesh.h"
 
-namespace rolypoly::test {
+namespace rolypoly::test::io {
 
 // A fresh folder, removed with everything in it at the end of the test.
 class TempDir {
@@ -127,4 +127,4 @@ inline std::string ascii_stl_text(const mesh::TriangleMesh& m, std::string_view 
   return out.str();
 }
 
-}  // namespace rolypoly::test
+}  // namespace rolypoly::test::io

@@ -14,49 +14,49 @@ namespace rolypoly::mesh {
 namespace {
 
 TEST(ReadMesh, ExtensionIsCaseInsensitive) {
-  test::TempDir dir;
-  test::write_bytes(dir / "TOY.OBJ", test::obj_text(test::tetrahedron()));
+  test::io::TempDir dir;
+  test::io::write_bytes(dir / "TOY.OBJ", test::io::obj_text(test::io::tetrahedron()));
   const Result<TriangleMesh> read = read_mesh(dir / "TOY.OBJ");
   ASSERT_TRUE(read.ok()) << read.error().describe();
-  EXPECT_EQ(read->triangles, test::tetrahedron().triangles);
+  EXPECT_EQ(read->triangles, test::io::tetrahedron().triangles);
 }
 
 TEST(ReadMesh, UnknownExtensionFallsBackToTheContent) {
-  test::TempDir dir;
-  const TriangleMesh tet = test::tetrahedron();
-  test::write_bytes(dir / "a.mesh", test::obj_text(tet));
-  test::write_bytes(dir / "b.dat", test::off_text(tet));
-  test::write_bytes(dir / "c", test::ascii_stl_text(tet));
-  test::write_bytes(dir / "d.bin", *binary_stl_bytes(tet));
-  test::write_bytes(dir / "e.zip", *threemf::threemf_bytes({{"tet", tet}}));
+  test::io::TempDir dir;
+  const TriangleMesh tet = test::io::tetrahedron();
+  test::io::write_bytes(dir / "a.mesh", test::io::obj_text(tet));
+  test::io::write_bytes(dir / "b.dat", test::io::off_text(tet));
+  test::io::write_bytes(dir / "c", test::io::ascii_stl_text(tet));
+  test::io::write_bytes(dir / "d.bin", *binary_stl_bytes(tet));
+  test::io::write_bytes(dir / "e.zip", *threemf::threemf_bytes({{"tet", tet}}));
   for (const char* name : {"a.mesh", "b.dat", "c", "d.bin", "e.zip"}) {
     const Result<TriangleMesh> read = read_mesh(dir / name);
     ASSERT_TRUE(read.ok()) << name << ": " << read.error().describe();
-    EXPECT_TRUE(test::same_soup(*read, tet)) << name;
+    EXPECT_TRUE(test::io::same_soup(*read, tet)) << name;
   }
 }
 
 TEST(ReadMesh, FileNamedForAnotherFormatIsReadAsWhatItIs) {
-  test::TempDir dir;
-  test::write_bytes(dir / "really_an_obj.stl", test::obj_text(test::tetrahedron()));
+  test::io::TempDir dir;
+  test::io::write_bytes(dir / "really_an_obj.stl", test::io::obj_text(test::io::tetrahedron()));
   const Result<TriangleMesh> read = read_mesh(dir / "really_an_obj.stl");
   ASSERT_TRUE(read.ok()) << read.error().describe();
-  EXPECT_EQ(read->triangles, test::tetrahedron().triangles);
+  EXPECT_EQ(read->triangles, test::io::tetrahedron().triangles);
 }
 
 TEST(ReadMesh, DamagedFileKeepsTheErrorOfItsExtension) {
-  test::TempDir dir;
-  test::write_bytes(dir / "bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
+  test::io::TempDir dir;
+  test::io::write_bytes(dir / "bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
   const Result<TriangleMesh> read = read_mesh(dir / "bad.obj");
   ASSERT_FALSE(read.ok());
   EXPECT_EQ(read.error().where, (dir / "bad.obj").string() + ":4");
 }
 
 TEST(ReadMesh, SniffingTellsEveryFormat) {
-  const TriangleMesh tet = test::tetrahedron();
-  EXPECT_EQ(sniff_mesh_format(test::obj_text(tet)), "obj");
-  EXPECT_EQ(sniff_mesh_format(test::off_text(tet)), "off");
-  EXPECT_EQ(sniff_mesh_format(test::ascii_stl_text(tet)), "stl");
+  const TriangleMesh tet = test::io::tetrahedron();
+  EXPECT_EQ(sniff_mesh_format(test::io::obj_text(tet)), "obj");
+  EXPECT_EQ(sniff_mesh_format(test::io::off_text(tet)), "off");
+  EXPECT_EQ(sniff_mesh_format(test::io::ascii_stl_text(tet)), "stl");
   EXPECT_EQ(sniff_mesh_format(*binary_stl_bytes(tet, "solid tet")), "stl");
   EXPECT_EQ(sniff_mesh_format("ply\nformat ascii 1.0\n"), "ply");
   EXPECT_EQ(sniff_mesh_format(*threemf::threemf_bytes({{"tet", tet}})), "3mf");
@@ -64,8 +64,8 @@ TEST(ReadMesh, SniffingTellsEveryFormat) {
 }
 
 TEST(ReadMesh, UnrecognisedContentIsUnsupported) {
-  test::TempDir dir;
-  test::write_bytes(dir / "notes.txt", "just some notes\n");
+  test::io::TempDir dir;
+  test::io::write_bytes(dir / "notes.txt", "just some notes\n");
   const Result<TriangleMesh> read = read_mesh(dir / "notes.txt");
   ASSERT_FALSE(read.ok());
   EXPECT_EQ(read.error().code, ErrorCode::kUnsupported);
@@ -73,7 +73,7 @@ TEST(ReadMesh, UnrecognisedContentIsUnsupported) {
 }
 
 TEST(ReadMesh, MissingFileIsAnIoErrorNamingIt) {
-  test::TempDir dir;
+  test::io::TempDir dir;
   const Result<TriangleMesh> read = read_mesh(dir / "absent.stl");
   ASSERT_FALSE(read.ok());
   EXPECT_EQ(read.error().code, ErrorCode::kIo);
@@ -81,7 +81,7 @@ TEST(ReadMesh, MissingFileIsAnIoErrorNamingIt) {
 }
 
 TEST(ReadMesh, FolderIsAnIoError) {
-  test::TempDir dir;
+  test::io::TempDir dir;
   std::filesystem::create_directory(dir / "folder.stl");
   const Result<TriangleMesh> read = read_mesh(dir / "folder.stl");
   ASSERT_FALSE(read.ok());
@@ -89,8 +89,8 @@ TEST(ReadMesh, FolderIsAnIoError) {
 }
 
 TEST(ReadMesh, FileAboveTheByteLimitIsALimitErrorBeforeReading) {
-  test::TempDir dir;
-  test::write_bytes(dir / "tet.obj", test::obj_text(test::tetrahedron()));
+  test::io::TempDir dir;
+  test::io::write_bytes(dir / "tet.obj", test::io::obj_text(test::io::tetrahedron()));
   ReadLimits limits;
   limits.max_file_bytes = 16;
   const Result<TriangleMesh> read = read_mesh(dir / "tet.obj", limits);
@@ -111,9 +111,9 @@ TEST(ReadMesh, TruncatedAndCorruptedFilesGiveErrorsOrValidMeshes) {
   const TriangleMesh box = test::box_mesh(Vec3(0, 0, 0), Vec3(1, 2, 3));
   std::vector<std::pair<std::string, std::string>> files = {
       {"stl", *binary_stl_bytes(box)},
-      {"stl", test::ascii_stl_text(box)},
-      {"obj", test::obj_text(box)},
-      {"off", test::off_text(box)},
+      {"stl", test::io::ascii_stl_text(box)},
+      {"obj", test::io::obj_text(box)},
+      {"off", test::io::off_text(box)},
       {"3mf", *threemf::threemf_bytes({{"box", box}})},
   };
   files.emplace_back("ply",

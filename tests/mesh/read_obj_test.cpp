@@ -13,7 +13,7 @@ Result<TriangleMesh> read_obj(std::string_view text, const ReadLimits& limits = 
 
 TEST(ReadObj, BoxRoundTripsWithSharedVertices) {
   const TriangleMesh box = test::box_mesh(Vec3(-1.5, 0, 2), Vec3(3, 4.125, 9));
-  const Result<TriangleMesh> read = read_obj(test::obj_text(box));
+  const Result<TriangleMesh> read = read_obj(test::io::obj_text(box));
   ASSERT_TRUE(read.ok()) << read.error().describe();
   EXPECT_EQ(read->vertices, box.vertices);
   EXPECT_EQ(read->triangles, box.triangles);

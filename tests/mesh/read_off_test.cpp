@@ -13,7 +13,7 @@ Result<TriangleMesh> read_off(std::string_view text, const ReadLimits& limits = 
 
 TEST(ReadOff, BoxRoundTrips) {
   const TriangleMesh box = test::box_mesh(Vec3(0, -2, 1), Vec3(5.5, 2, 3));
-  const Result<TriangleMesh> read = read_off(test::off_text(box));
+  const Result<TriangleMesh> read = read_off(test::io::off_text(box));
   ASSERT_TRUE(read.ok()) << read.error().describe();
   EXPECT_EQ(read->vertices, box.vertices);
   EXPECT_EQ(read->triangles, box.triangles);

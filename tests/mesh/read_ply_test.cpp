@@ -92,7 +92,7 @@ TEST_P(PlyFormats, BoxRoundTripsSkippingOtherPropertiesAndElements) {
 }
 
 TEST_P(PlyFormats, DoubleCoordinatesAreRead) {
-  TriangleMesh tet = test::tetrahedron();
+  TriangleMesh tet = test::io::tetrahedron();
   tet.vertices[3] = Vec3(0.1, 0.2, 7.3);  // not exact in float
   const Result<TriangleMesh> read = read_ply(ply_bytes(tet, GetParam(), true));
   ASSERT_TRUE(read.ok()) << read.error().describe();
@@ -100,7 +100,7 @@ TEST_P(PlyFormats, DoubleCoordinatesAreRead) {
 }
 
 TEST_P(PlyFormats, FaceIndexOutOfRangeNamesTheFace) {
-  TriangleMesh tet = test::tetrahedron();
+  TriangleMesh tet = test::io::tetrahedron();
   tet.triangles[2][1] = 4;
   const Result<TriangleMesh> read = read_ply(ply_bytes(tet, GetParam()));
   ASSERT_FALSE(read.ok());
@@ -111,7 +111,7 @@ TEST_P(PlyFormats, FaceIndexOutOfRangeNamesTheFace) {
 }
 
 TEST_P(PlyFormats, TruncatedDataIsAnError) {
-  std::string bytes = ply_bytes(test::tetrahedron(), GetParam());
+  std::string bytes = ply_bytes(test::io::tetrahedron(), GetParam());
   bytes.resize(bytes.size() - 12);
   const Result<TriangleMesh> read = read_ply(bytes);
   ASSERT_FALSE(read.ok());
@@ -123,7 +123,7 @@ INSTANTIATE_TEST_SUITE_P(ReadPly, PlyFormats,
                          ::testing::Values("ascii", "binary_little_endian", "binary_big_endian"));
 
 TEST(ReadPly, TruncatedBinaryNamesTheByte) {
-  std::string bytes = ply_bytes(test::tetrahedron(), "binary_little_endian");
+  std::string bytes = ply_bytes(test::io::tetrahedron(), "binary_little_endian");
   bytes.resize(bytes.size() - 3);
   const Result<TriangleMesh> read = read_ply(bytes);
   ASSERT_FALSE(read.ok());
@@ -155,7 +155,7 @@ TEST(ReadPly, LyingVertexCountIsRefusedBeforeAllocating) {
 TEST(ReadPly, VertexCountAboveTheLimitIsALimitError) {
   ReadLimits limits;
   limits.max_vertices = 3;
-  const Result<TriangleMesh> read = read_ply(ply_bytes(test::tetrahedron(), "ascii"), limits);
+  const Result<TriangleMesh> read = read_ply(ply_bytes(test::io::tetrahedron(), "ascii"), limits);
   ASSERT_FALSE(read.ok());
   EXPECT_EQ(read.error().code, ErrorCode::kLimit);
   EXPECT_EQ(read.error().where, "toy.ply:4");

@@ -13,7 +13,7 @@
 namespace rolypoly::mesh {
 namespace {
 
-using test::same_soup;
+using test::io::same_soup;
 
 std::string binary_stl(const TriangleMesh& m) {
   Result<std::string> bytes = binary_stl_bytes(m);
@@ -39,28 +39,28 @@ TEST(ReadStl, BinaryBoxReadsBackItsTrianglesUnwelded) {
 }
 
 TEST(ReadStl, BinaryWithSolidHeaderIsReadAsBinary) {
-  std::string bytes = binary_stl(test::tetrahedron());
+  std::string bytes = binary_stl(test::io::tetrahedron());
   const std::string header = "solid tetra exported by a tool that writes solid in binary";
   std::memcpy(bytes.data(), header.data(), header.size());
   const Result<TriangleMesh> read = read_mesh_from_memory(bytes, "stl", "tetra.stl");
   ASSERT_TRUE(read.ok()) << read.error().describe();
-  EXPECT_TRUE(same_soup(*read, test::tetrahedron()));
+  EXPECT_TRUE(same_soup(*read, test::io::tetrahedron()));
 }
 
 TEST(ReadStl, BinaryWithSolidHeaderAndTrailingBytesIsStillBinary) {
-  std::string bytes = binary_stl(test::tetrahedron());
+  std::string bytes = binary_stl(test::io::tetrahedron());
   const std::string header = "solid tetra\n";
   std::memcpy(bytes.data(), header.data(), header.size());
   bytes += std::string(17, ' ');
   const Result<TriangleMesh> read = read_mesh_from_memory(bytes, "stl", "tetra.stl");
   ASSERT_TRUE(read.ok()) << read.error().describe();
-  EXPECT_TRUE(same_soup(*read, test::tetrahedron()));
+  EXPECT_TRUE(same_soup(*read, test::io::tetrahedron()));
 }
 
 TEST(ReadStl, AsciiBoxReadsTheSameTrianglesAsBinary) {
   const TriangleMesh box = test::box_mesh(Vec3(0, 0, 0), Vec3(10, 20, 30.5));
   const Result<TriangleMesh> ascii =
-      read_mesh_from_memory(test::ascii_stl_text(box), "stl", "box.stl");
+      read_mesh_from_memory(test::io::ascii_stl_text(box), "stl", "box.stl");
   const Result<TriangleMesh> binary = read_mesh_from_memory(binary_stl(box), "stl", "box.stl");
   ASSERT_TRUE(ascii.ok()) << ascii.error().describe();
   ASSERT_TRUE(binary.ok()) << binary.error().describe();
@@ -74,8 +74,8 @@ TEST(ReadStl, AsciiAndBinaryAgreeOnSpot) {
   const Result<TriangleMesh> binary = read_mesh(spot);
   ASSERT_TRUE(binary.ok()) << binary.error().describe();
   EXPECT_EQ(binary->triangles.size(), 5856u);
-  test::TempDir dir;
-  test::write_bytes(dir / "spot_ascii.stl", test::ascii_stl_text(*binary, "spot"));
+  test::io::TempDir dir;
+  test::io::write_bytes(dir / "spot_ascii.stl", test::io::ascii_stl_text(*binary, "spot"));
   const Result<TriangleMesh> ascii = read_mesh(dir / "spot_ascii.stl");
   ASSERT_TRUE(ascii.ok()) << ascii.error().describe();
   // Nine significant digits name each float32 uniquely, but ASCII is read in double:
@@ -111,11 +111,11 @@ TEST(ReadStl, TruncatedBinaryReportsDeclaredAndActualSizes) {
 }
 
 TEST(ReadStl, TrailingBytesAfterTheDeclaredTrianglesAreIgnored) {
-  std::string bytes = binary_stl(test::tetrahedron());
+  std::string bytes = binary_stl(test::io::tetrahedron());
   bytes += "garbage that some exporters leave behind";
   const Result<TriangleMesh> read = read_mesh_from_memory(bytes, "stl", "toy.stl");
   ASSERT_TRUE(read.ok()) << read.error().describe();
-  EXPECT_TRUE(same_soup(*read, test::tetrahedron()));
+  EXPECT_TRUE(same_soup(*read, test::io::tetrahedron()));
 }
 
 TEST(ReadStl, CountAboveTheLimitIsALimitErrorBeforeAllocating) {
@@ -131,13 +131,13 @@ TEST(ReadStl, TriangleLimitIsConfigurable) {
   ReadLimits limits;
   limits.max_triangles = 3;
   const Result<TriangleMesh> read =
-      read_mesh_from_memory(binary_stl(test::tetrahedron()), "stl", "tetra.stl", limits);
+      read_mesh_from_memory(binary_stl(test::io::tetrahedron()), "stl", "tetra.stl", limits);
   ASSERT_FALSE(read.ok());
   EXPECT_EQ(read.error().code, ErrorCode::kLimit);
 }
 
 TEST(ReadStl, NanCoordinateIsAnErrorNamingTheTriangleAndByte) {
-  std::string bytes = binary_stl(test::tetrahedron());
+  std::string bytes = binary_stl(test::io::tetrahedron());
   // Triangle 2, second vertex, y.
   set_float(bytes, 84 + 2 * 50 + 12 + 12 + 4, std::numeric_limits<float>::quiet_NaN());
   const Result<TriangleMesh> read = read_mesh_from_memory(bytes, "stl", "toy.stl");
@@ -148,7 +148,7 @@ TEST(ReadStl, NanCoordinateIsAnErrorNamingTheTriangleAndByte) {
 }
 
 TEST(ReadStl, InfiniteCoordinateIsAnError) {
-  std::string bytes = binary_stl(test::tetrahedron());
+  std::string bytes = binary_stl(test::io::tetrahedron());
   set_float(bytes, 84 + 12, std::numeric_limits<float>::infinity());
   const Result<TriangleMesh> read = read_mesh_from_memory(bytes, "stl", "toy.stl");
   ASSERT_FALSE(read.ok());

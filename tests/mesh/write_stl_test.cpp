@@ -12,27 +12,27 @@ namespace rolypoly::mesh {
 namespace {
 
 TEST(WriteStl, WrittenBoxReadsBackAsTheSameTriangles) {
-  test::TempDir dir;
+  test::io::TempDir dir;
   const TriangleMesh box = test::box_mesh(Vec3(-3, 0.25, 1), Vec3(7.5, 2, 40));
   ASSERT_TRUE(write_stl(box, dir / "box.stl").ok());
   const Result<TriangleMesh> read = read_mesh(dir / "box.stl");
   ASSERT_TRUE(read.ok()) << read.error().describe();
-  EXPECT_TRUE(test::same_soup(*read, box));
+  EXPECT_TRUE(test::io::same_soup(*read, box));
   EXPECT_EQ(std::filesystem::file_size(dir / "box.stl"), 84u + 50u * 12u);
 }
 
 TEST(WriteStl, CoordinatesAreRoundedToFloat) {
-  test::TempDir dir;
-  TriangleMesh tet = test::tetrahedron();
+  test::io::TempDir dir;
+  TriangleMesh tet = test::io::tetrahedron();
   tet.vertices[3] = Vec3(0.1, 0.2, 0.3);
   ASSERT_TRUE(write_stl(tet, dir / "tet.stl").ok());
   const Result<TriangleMesh> read = read_mesh(dir / "tet.stl");
   ASSERT_TRUE(read.ok()) << read.error().describe();
-  EXPECT_TRUE(test::same_soup(*read, tet, 1e-7));
+  EXPECT_TRUE(test::io::same_soup(*read, tet, 1e-7));
 }
 
 TEST(WriteStl, NormalsAreUnitAndFollowTheVertexOrder) {
-  const Result<std::string> bytes = binary_stl_bytes(test::tetrahedron());
+  const Result<std::string> bytes = binary_stl_bytes(test::io::tetrahedron());
   ASSERT_TRUE(bytes.ok());
   float normal[3];
   std::memcpy(normal, bytes->data() + 84, sizeof normal);  // triangle {0, 2, 1}: -z
@@ -42,15 +42,15 @@ TEST(WriteStl, NormalsAreUnitAndFollowTheVertexOrder) {
 }
 
 TEST(WriteStl, HeaderStartingWithSolidIsPrefixedSoReadersSeeBinary) {
-  const Result<std::string> bytes = binary_stl_bytes(test::tetrahedron(), "solid tetra");
+  const Result<std::string> bytes = binary_stl_bytes(test::io::tetrahedron(), "solid tetra");
   ASSERT_TRUE(bytes.ok());
   EXPECT_EQ(bytes->substr(0, 18), "binary solid tetra");
 }
 
 TEST(WriteStl, ReplacingAFileLeavesNoTemporaryFileBehind) {
-  test::TempDir dir;
-  test::write_bytes(dir / "toy.stl", "old content");
-  ASSERT_TRUE(write_stl(test::tetrahedron(), dir / "toy.stl").ok());
+  test::io::TempDir dir;
+  test::io::write_bytes(dir / "toy.stl", "old content");
+  ASSERT_TRUE(write_stl(test::io::tetrahedron(), dir / "toy.stl").ok());
   int files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir.path())) {
     (void)entry;
@@ -61,28 +61,28 @@ TEST(WriteStl, ReplacingAFileLeavesNoTemporaryFileBehind) {
 }
 
 TEST(WriteStl, MissingFolderIsAnIoErrorNamingThePath) {
-  test::TempDir dir;
+  test::io::TempDir dir;
   const std::filesystem::path path = dir / "no-such-folder" / "toy.stl";
-  const Status status = write_stl(test::tetrahedron(), path);
+  const Status status = write_stl(test::io::tetrahedron(), path);
   ASSERT_FALSE(status.ok());
   EXPECT_EQ(status.error().code, ErrorCode::kIo);
   EXPECT_EQ(status.error().where, path.string());
 }
 
 TEST(WriteStl, OutOfRangeIndexIsRefusedAndTheOldFileKept) {
-  test::TempDir dir;
-  test::write_bytes(dir / "toy.stl", "old content");
-  TriangleMesh tet = test::tetrahedron();
+  test::io::TempDir dir;
+  test::io::write_bytes(dir / "toy.stl", "old content");
+  TriangleMesh tet = test::io::tetrahedron();
   tet.triangles[1][2] = 9;
   const Status status = write_stl(tet, dir / "toy.stl");
   ASSERT_FALSE(status.ok());
   EXPECT_EQ(status.error().code, ErrorCode::kInvalidArgument);
   EXPECT_NE(status.error().where.find("triangle 1"), std::string::npos);
-  EXPECT_EQ(test::read_bytes(dir / "toy.stl"), "old content");
+  EXPECT_EQ(test::io::read_bytes(dir / "toy.stl"), "old content");
 }
 
 TEST(WriteStl, CoordinateBeyondFloatRangeIsRefused) {
-  TriangleMesh tet = test::tetrahedron();
+  TriangleMesh tet = test::io::tetrahedron();
   tet.vertices[0].x() = 1e300;
   const Result<std::string> bytes = binary_stl_bytes(tet);
   ASSERT_FALSE(bytes.ok());

@@ -60,13 +60,13 @@ mesh::TriangleMesh transformed(mesh::TriangleMesh m, const Mat3& linear, const V
 }
 
 TEST(ThreeMf, WrittenObjectsReadBackExactlyWithTheirNames) {
-  test::TempDir dir;
-  mesh::TriangleMesh tet = test::tetrahedron();
+  test::io::TempDir dir;
+  mesh::TriangleMesh tet = test::io::tetrahedron();
   tet.vertices[1] = Vec3(0.1, 1.0 / 3.0, -2e-9);
   const std::vector<BuildObject> objects = {
       {"box & <friends>", test::box_mesh(Vec3(-1, 2, 3), Vec3(4, 5.5, 6))}, {"tetra", tet}};
   ASSERT_TRUE(write_3mf(objects, dir / "plate.3mf").ok());
-  const std::string bytes = test::read_bytes(dir / "plate.3mf");
+  const std::string bytes = test::io::read_bytes(dir / "plate.3mf");
   const Result<std::vector<BuildObject>> read = read_3mf_objects(bytes, "plate.3mf");
   ASSERT_TRUE(read.ok()) << read.error().describe();
   ASSERT_EQ(read->size(), 2u);
@@ -82,12 +82,12 @@ TEST(ThreeMf, WrittenObjectsReadBackExactlyWithTheirNames) {
 }
 
 TEST(ThreeMf, WriterOutputIsTheSameBytesEachTime) {
-  const std::vector<BuildObject> objects = {{"tet", test::tetrahedron()}};
+  const std::vector<BuildObject> objects = {{"tet", test::io::tetrahedron()}};
   EXPECT_EQ(*threemf_bytes(objects), *threemf_bytes(objects));
 }
 
 TEST(ThreeMf, WriterRefusesAnEmptyPlateAndKeepsNoFile) {
-  test::TempDir dir;
+  test::io::TempDir dir;
   const Status status = write_3mf({}, dir / "plate.3mf");
   ASSERT_FALSE(status.ok());
   EXPECT_EQ(status.error().code, ErrorCode::kInvalidArgument);
@@ -95,11 +95,11 @@ TEST(ThreeMf, WriterRefusesAnEmptyPlateAndKeepsNoFile) {
 }
 
 TEST(ThreeMf, ReadMeshDispatchesOnTheExtension) {
-  test::TempDir dir;
-  test::write_bytes(dir / "toy.3MF", tetra_package());
+  test::io::TempDir dir;
+  test::io::write_bytes(dir / "toy.3MF", tetra_package());
   const Result<mesh::TriangleMesh> m = mesh::read_mesh(dir / "toy.3MF");
   ASSERT_TRUE(m.ok()) << m.error().describe();
-  EXPECT_TRUE(test::same_soup(*m, test::tetrahedron()));
+  EXPECT_TRUE(test::io::same_soup(*m, test::io::tetrahedron()));
 }
 
 struct UnitCase {
@@ -115,8 +115,8 @@ TEST_P(ThreeMfUnits, CoordinatesAreConvertedToMillimetres) {
       read(tetra_package(R"(<item objectid="1" transform="1 0 0 0 1 0 0 0 1 1 2 3"/>)", attributes));
   ASSERT_TRUE(m.ok()) << m.error().describe();
   const double s = GetParam().mm;
-  EXPECT_TRUE(test::same_soup(
-      *m, transformed(test::tetrahedron(), Mat3::Identity() * s, Vec3(1, 2, 3) * s), 1e-9 * s));
+  EXPECT_TRUE(test::io::same_soup(
+      *m, transformed(test::io::tetrahedron(), Mat3::Identity() * s, Vec3(1, 2, 3) * s), 1e-9 * s));
 }
 
 INSTANTIATE_TEST_SUITE_P(ThreeMf, ThreeMfUnits,
@@ -127,7 +127,7 @@ INSTANTIATE_TEST_SUITE_P(ThreeMf, ThreeMfUnits,
 TEST(ThreeMf, MissingUnitMeansMillimetres) {
   const Result<mesh::TriangleMesh> m = read(tetra_package(R"(<item objectid="1"/>)", ""));
   ASSERT_TRUE(m.ok()) << m.error().describe();
-  EXPECT_TRUE(test::same_soup(*m, test::tetrahedron()));
+  EXPECT_TRUE(test::io::same_soup(*m, test::io::tetrahedron()));
 }
 
 TEST(ThreeMf, UnknownUnitIsUnsupportedAtTheModelLine) {
@@ -145,7 +145,7 @@ TEST(ThreeMf, BuildItemTransformIsApplied) {
   ASSERT_TRUE(m.ok()) << m.error().describe();
   Mat3 linear;
   linear << 0, -1, 0, 1, 0, 0, 0, 0, 2;
-  EXPECT_TRUE(test::same_soup(*m, transformed(test::tetrahedron(), linear, Vec3(10, 20, 30)), 1e-12));
+  EXPECT_TRUE(test::io::same_soup(*m, transformed(test::io::tetrahedron(), linear, Vec3(10, 20, 30)), 1e-12));
 }
 
 TEST(ThreeMf, MirroringTransformReversesTheTriangles) {
@@ -191,7 +191,7 @@ TEST(ThreeMf, ProductionPathComponentsReadOtherModelParts) {
   const Result<mesh::TriangleMesh> m =
       read(package({{"3D/3dmodel.model", root}, {"3D/Objects/part.model", part}}));
   ASSERT_TRUE(m.ok()) << m.error().describe();
-  EXPECT_TRUE(test::same_soup(*m, transformed(test::tetrahedron(), Mat3::Identity(), Vec3(0, 0, 1))));
+  EXPECT_TRUE(test::io::same_soup(*m, transformed(test::io::tetrahedron(), Mat3::Identity(), Vec3(0, 0, 1))));
 }
 
 TEST(ThreeMf, ModelPartIsFoundThroughTheRelationships) {
