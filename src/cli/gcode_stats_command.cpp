@@ -24,6 +24,7 @@ struct GcodeStatsArgs {
   double density_g_cm3 = 1.24;
   bool json = false;
   bool quiet = false;
+  bool bead_below_nozzle = false;
 };
 
 nlohmann::ordered_json vec_json(const Vec3& v) { return nlohmann::ordered_json::array({v.x(), v.y(), v.z()}); }
@@ -77,6 +78,7 @@ nlohmann::ordered_json report_json(const gcode::ExtrusionReport& r, const GcodeS
   j["filament_diameter_mm"] = r.filament_diameter_mm;
   j["filament_diameter_source"] = r.filament_diameter_source;
   j["volumetric_e"] = r.volumetric;
+  j["bead_below_nozzle"] = args.bead_below_nozzle;
   j["lines"] = r.lines;
   j["layers"] = r.layers;
   j["moves"] = r.moves;
@@ -205,6 +207,7 @@ void run(const GcodeStatsArgs& args, CommandContext& context) {
   }
   gcode::ReadOptions options;
   options.filament_diameter_mm = args.filament_diameter_mm;
+  options.bead_below_nozzle = args.bead_below_nozzle;
   auto report = gcode::measure_gcode(args.path, options, terminal.progress());
   terminal.finish_progress();
   if (!report.ok()) {
@@ -240,6 +243,9 @@ void add_gcode_stats_command(CLI::App& app, CommandContext& context) {
                   "flavour, which does not state it)");
   cmd->add_option("--density", args->density_g_cm3, "material density in g/cm³ (PLA 1.24)")
       ->capture_default_str();
+  cmd->add_flag("--bead-below-nozzle", args->bead_below_nozzle,
+                "centre each layer's material half a layer below the nozzle path (where the "
+                "bead really lies) instead of on it");
   cmd->add_flag("--json", args->json, "print a JSON report on stdout");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress bar or warnings");
   cmd->callback([args, &context] { run(*args, context); });

@@ -116,8 +116,14 @@ class Measurer final : public ExtrusionSink {
 
   void attach(const Interpreter* interpreter) { interpreter_ = interpreter; }
 
-  void deposit(const Vec3& from, const Vec3& to, double e, bool vol) override {
+  void deposit(const Vec3& nozzle_from, const Vec3& nozzle_to, double e, bool vol) override {
     if (interpreter_->labels_version() != version_ || current_ == nullptr) relabel();
+    Vec3 from = nozzle_from, to = nozzle_to;
+    if (options_.bead_below_nozzle) {
+      const double shift = 0.5 * layer_height(from.z());
+      from.z() -= shift;
+      to.z() -= shift;
+    }
     if (current_ == nullptr) return;  // label limit reached: error_ is set
     if (!has_origin_) {
       origin_ = from;
@@ -246,6 +252,22 @@ class Measurer final : public ExtrusionSink {
     class_ = classify_feature(feature);
   }
 
+  // Height of the layer a deposit at nozzle height z belongs to: z minus the nozzle height
+  // of the layer before (0 below the first).
+  double layer_height(double z) {
+    constexpr double kSame = 1e-6;
+    if (std::fabs(z - layer_z_) > kSame) {
+      if (z > layer_z_) {
+        below_z_ = layer_z_;
+      } else {
+        // Lower again (sequential printing of objects): keep the last height.
+        below_z_ = std::max(0.0, z - (layer_z_ - below_z_));
+      }
+      layer_z_ = z;
+    }
+    return std::clamp(layer_z_ - below_z_, 0.0, 2.0);
+  }
+
   void split_into_regions(const Vec3& from, const Vec3& to, double e, bool vol) {
     const Vec3 d = to - from;
     const double len = d.norm();
@@ -283,6 +305,7 @@ class Measurer final : public ExtrusionSink {
   Vec3 min_ = Vec3::Zero(), max_ = Vec3::Zero();
   bool has_bounds_ = false;
   bool any_linear_ = false, any_volumetric_ = false;
+  double layer_z_ = 0.0, below_z_ = 0.0;
   std::vector<std::array<Accumulator, kFeatureClassCount>> regions_;
   std::array<Accumulator, kFeatureClassCount> outside_{};
   std::optional<Error> error_;

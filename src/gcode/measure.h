@@ -80,6 +80,11 @@ struct ReadOptions {
   std::uint64_t max_file_bytes = std::uint64_t{1} << 36;
   std::size_t max_labels = 100000;  // distinct (object, feature) pairs
   double arc_tolerance_mm = 0.001;
+  // The bead of a layer lies below the nozzle: its centre is half a layer height under
+  // the nozzle path. When set, each deposit is lowered by half the height of its layer
+  // (nozzle z minus the previous layer's, from the deposits themselves; not for vase mode).
+  // Off by default: moments are then those of the nozzle path, the usual convention.
+  bool bead_below_nozzle = false;
   RegionClassifier region_of;  // optional
   double region_step_mm = 0.5;  // deposits are cut into pieces this long for region_of
   std::size_t max_regions = 1 << 20;

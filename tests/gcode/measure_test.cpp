@@ -223,6 +223,16 @@ TEST(GcodeConventions, ALineDepositsAUniformRod) {
   EXPECT_NEAR(inertia(2, 2), 12.0, 1e-9);
 }
 
+TEST(GcodeConventions, BeadsCanBeCentredHalfALayerBelowTheNozzle) {
+  const std::string layers =
+      "G1 Z0.3\nG1 X10 E1\nG1 Z0.5\nG1 X0 E2\nG1 Z0.7\nG1 X10 E3\nG1 Z0.9 E3.5\n";
+  EXPECT_NEAR(model_of(layers).volume.centroid().z(), 0.5, 1e-12);
+  ReadOptions o;
+  o.bead_below_nozzle = true;
+  // Layers 0–0.3, 0.3–0.5, 0.5–0.7: bead centres 0.15, 0.4, 0.6.
+  EXPECT_NEAR(model_of(layers, o).volume.centroid().z(), (0.15 + 0.4 + 0.6) / 3, 1e-12);
+}
+
 TEST(GcodeConventions, FeatureLabelsSortModelFromExcluded) {
   const ExtrusionReport r = measured(
       "G1 X1 E1\n"  // before any label: start code

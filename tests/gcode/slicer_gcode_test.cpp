@@ -164,6 +164,10 @@ TEST_F(GcodeSlicers, PrusaSlicerCubeMatchesItsFooterAndCentre) {
   EXPECT_NEAR(c.x(), 100.0, 0.3);
   EXPECT_NEAR(c.y(), 100.0, 0.3);
   EXPECT_NEAR(c.z(), 10.0, 0.3);
+  // The beads' centre is half a 0.2 mm layer below the nozzle path.
+  ReadOptions beads;
+  beads.bead_below_nozzle = true;
+  EXPECT_NEAR(c.z() - measure_ok(*path, beads).model_total.volume.centroid().z(), 0.1, 1e-3);
   // 20 % sparse: well below the solid cube, above its shell.
   EXPECT_LT(r.model_total.volume.zeroth, 0.6 * kSolidCube);
   EXPECT_GT(r.model_total.volume.zeroth, 0.2 * kSolidCube);
