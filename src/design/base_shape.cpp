@@ -34,9 +34,12 @@ Balance classify_balance(const BaseShape& base, double cm_height_mm, double limi
 
 const char* to_string(Balance balance) {
   switch (balance) {
-    case Balance::kRightsItself: return "rights itself";
-    case Balance::kLimit: return "at the limit";
-    case Balance::kFalls: return "falls";
+    case Balance::kRightsItself:
+      return "rights itself";
+    case Balance::kLimit:
+      return "at the limit";
+    case Balance::kFalls:
+      return "falls";
   }
   return "?";
 }

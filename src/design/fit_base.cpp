@@ -1,5 +1,7 @@
 #include "design/fit_base.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -8,8 +10,6 @@
 #include <queue>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 // Why the answer is the global optimum.
 //
@@ -85,8 +85,12 @@ struct Dual {
   Dual(double x) : v(x), dr(0.0), dt(0.0) {}  // NOLINT: constants enter expressions implicitly
   Dual(T value, T d_r, T d_t) : v(value), dr(d_r), dt(d_t) {}
 
-  friend Dual operator+(const Dual& a, const Dual& b) { return {a.v + b.v, a.dr + b.dr, a.dt + b.dt}; }
-  friend Dual operator-(const Dual& a, const Dual& b) { return {a.v - b.v, a.dr - b.dr, a.dt - b.dt}; }
+  friend Dual operator+(const Dual& a, const Dual& b) {
+    return {a.v + b.v, a.dr + b.dr, a.dt + b.dt};
+  }
+  friend Dual operator-(const Dual& a, const Dual& b) {
+    return {a.v - b.v, a.dr - b.dr, a.dt - b.dt};
+  }
   friend Dual operator*(const Dual& a, const Dual& b) {
     return {a.v * b.v, a.dr * b.v + a.v * b.dr, a.dt * b.v + a.v * b.dt};
   }
@@ -137,8 +141,8 @@ Terms<T> evaluate(const T& r, const T& t, const Model& m) {
       .objective = 0.0,
   };
   out.stability = out.q / (1.0 + 0.5 * sqr(t));  // c_M/(1/(2a) + a r²), eq. 17
-  out.objective = out.mass_ratio + m.weights.shape * out.shape + m.weights.stability * out.stability +
-                  m.weights.amplitude * out.amplitude;
+  out.objective = out.mass_ratio + m.weights.shape * out.shape +
+                  m.weights.stability * out.stability + m.weights.amplitude * out.amplitude;
   return out;
 }
 
@@ -168,8 +172,7 @@ double max_t_for_margin(double r, const Model& m) { return 2.0 * max_height_for_
 
 bool feasible(double r, double t, const Model& m) {
   const double h = 0.5 * t * r;
-  return h >= m.min_height_mm && h <= m.max_height_mm &&
-         evaluate(r, t, m).q <= m.margin;
+  return h >= m.min_height_mm && h <= m.max_height_mm && evaluate(r, t, m).q <= m.margin;
 }
 
 // A box of the search, or (curve != kNone) the part of a constraint curve over [r0, r1],
@@ -205,7 +208,8 @@ class Search {
     const double lo = std::max(t0, 2.0 * m_.min_height_mm / r);
     if (hi < lo) return;
     // The root is computed from above; step inside if rounding left it a hair infeasible.
-    for (int i = 0; i < 4 && !feasible(r, hi, m_) && hi > lo; ++i) hi = std::max(lo, hi * (1.0 - 1e-13));
+    for (int i = 0; i < 4 && !feasible(r, hi, m_) && hi > lo; ++i)
+      hi = std::max(lo, hi * (1.0 - 1e-13));
     offer(r, hi);
     offer(r, lo);
   }
@@ -221,7 +225,8 @@ class Search {
       bound_curve(b);
       return true;
     }
-    b.t1 = std::min({b.t1, max_t_for_margin(b.r1, m) * (1.0 + 1e-12), 2.0 * m.max_height_mm / b.r0});
+    b.t1 =
+        std::min({b.t1, max_t_for_margin(b.r1, m) * (1.0 + 1e-12), 2.0 * m.max_height_mm / b.r0});
     b.t0 = std::max(b.t0, 2.0 * m.min_height_mm / b.r1);
     if (b.t0 > b.t1) return false;
     const double rc = 0.5 * (b.r0 + b.r1);
@@ -270,10 +275,14 @@ class Search {
 
   double curve_t(Curve curve, double r) const {
     switch (curve) {
-      case Curve::kMargin: return max_t_for_margin(r, m_);
-      case Curve::kMaxHeight: return 2.0 * m_.max_height_mm / r;
-      case Curve::kMinHeight: return 2.0 * m_.min_height_mm / r;
-      case Curve::kNone: break;
+      case Curve::kMargin:
+        return max_t_for_margin(r, m_);
+      case Curve::kMaxHeight:
+        return 2.0 * m_.max_height_mm / r;
+      case Curve::kMinHeight:
+        return 2.0 * m_.min_height_mm / r;
+      case Curve::kNone:
+        break;
     }
     assert(false && "not a curve");
     return 0.0;
@@ -334,19 +343,22 @@ class Search {
         }
         break;
       case Curve::kMaxHeight:
-        slope = Interval(-2.0 * m_.max_height_mm / (b.r0 * b.r0), -2.0 * m_.max_height_mm / (b.r1 * b.r1));
+        slope = Interval(-2.0 * m_.max_height_mm / (b.r0 * b.r0),
+                         -2.0 * m_.max_height_mm / (b.r1 * b.r1));
         break;
       case Curve::kMinHeight:
-        slope = Interval(-2.0 * m_.min_height_mm / (b.r0 * b.r0), -2.0 * m_.min_height_mm / (b.r1 * b.r1));
+        slope = Interval(-2.0 * m_.min_height_mm / (b.r0 * b.r0),
+                         -2.0 * m_.min_height_mm / (b.r1 * b.r1));
         break;
-      case Curve::kNone: break;
+      case Curve::kNone:
+        break;
     }
     double lb = natural_bound(b);
     if (have_slope) {
       const double rc = 0.5 * (b.r0 + b.r1);
       const Interval dphi = f.dr + f.dt * slope;
-      lb = std::max(lb, evaluate(rc, curve_t(b.curve, rc), m_).objective -
-                            dphi.mag() * 0.5 * (b.r1 - b.r0));
+      lb = std::max(
+          lb, evaluate(rc, curve_t(b.curve, rc), m_).objective - dphi.mag() * 0.5 * (b.r1 - b.r0));
     }
     set_bound(b, lb);
     b.split_dim = 0;
@@ -450,9 +462,14 @@ Result<BaseFit> fit_base(const UpperPart& upper, double density_g_cm3, const Bas
                                   limits.max_total_height_mm, limits.min_height_mm));
   }
 
-  const Model model{upper.mass_g,  upper.centroid_above_interface_mm, upper.footprint_radius_mm,
-                    density_g_cm3 * 1e-3, weights, limits.margin,
-                    limits.min_height_mm, limits.max_total_height_mm};
+  const Model model{upper.mass_g,
+                    upper.centroid_above_interface_mm,
+                    upper.footprint_radius_mm,
+                    density_g_cm3 * 1e-3,
+                    weights,
+                    limits.margin,
+                    limits.min_height_mm,
+                    limits.max_total_height_mm};
   // The tallest base that keeps the margin grows with the radius (see the top of this file):
   // if the widest one allowed cannot even reach the minimum height, nothing can.
   const double best_height = max_height_for_margin(limits.max_radius_mm, model);
@@ -469,7 +486,7 @@ Result<BaseFit> fit_base(const UpperPart& upper, double density_g_cm3, const Bas
 
   Search search(model, limits.min_radius_mm, limits.max_radius_mm);
   const double t_top = std::sqrt(3.0 * limits.margin);
-  constexpr double kTolerance = 1e-10;      // on eq. 23, whose terms are O(1)
+  constexpr double kTolerance = 1e-10;          // on eq. 23, whose terms are O(1)
   constexpr std::size_t kMaxBoxes = 2'000'000;  // a safety net; the gap says if it was hit
   search.run(t_top, kTolerance, kMaxBoxes);
   if (!search.found()) {

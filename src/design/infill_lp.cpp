@@ -1,5 +1,6 @@
 #include "design/infill_lp.h"
 
+#include <fmt/format.h>
 #include <glpk.h>
 
 #include <algorithm>
@@ -9,8 +10,6 @@
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 // Region i weighs w_i φ_i (w_i = ρV_i) with first moment g_i φ_i (g_i = ρF_i). With the fixed
 // parts' mass m0 and moment f0, the centre of mass is (f0 + Σ g_i φ_i) / (m0 + Σ w_i φ_i): the
@@ -70,9 +69,12 @@ LpStatus run_simplex(glp_prob* lp, std::size_t columns, int meth) {
   }
   if (ret != 0) return LpStatus::kFailed;
   switch (glp_get_status(lp)) {
-    case GLP_OPT: return LpStatus::kOptimal;
-    case GLP_NOFEAS: return LpStatus::kInfeasible;
-    default: break;
+    case GLP_OPT:
+      return LpStatus::kOptimal;
+    case GLP_NOFEAS:
+      return LpStatus::kInfeasible;
+    default:
+      break;
   }
   // The dual simplex reports primal infeasibility as dual unboundedness.
   if (glp_get_dual_stat(lp) == GLP_NOFEAS || glp_get_prim_stat(lp) == GLP_NOFEAS) {
@@ -83,9 +85,9 @@ LpStatus run_simplex(glp_prob* lp, std::size_t columns, int meth) {
 
 // The problem in grams and millimetres, U possibly shifted.
 struct Data {
-  std::vector<double> w;   // ρ V_i
-  std::vector<Vec3> g;     // ρ F_i
-  double fixed_mass = 0.0; // movable + base
+  std::vector<double> w;    // ρ V_i
+  std::vector<Vec3> g;      // ρ F_i
+  double fixed_mass = 0.0;  // movable + base
   Vec3 fixed_moment = Vec3::Zero();
   double movable_mass = 0.0;
   double lo = 0.0, hi = 1.0;
@@ -190,7 +192,8 @@ class DinkelbachLp {
 
   std::vector<double> phi() const {
     std::vector<double> p(d_.n());
-    for (std::size_t i = 0; i < p.size(); ++i) p[i] = glp_get_col_prim(lp_.get(), static_cast<int>(i + 1));
+    for (std::size_t i = 0; i < p.size(); ++i)
+      p[i] = glp_get_col_prim(lp_.get(), static_cast<int>(i + 1));
     snap_to_bounds(p, d_.lo, d_.hi);
     return p;
   }
@@ -242,7 +245,8 @@ class DinkelbachLp {
       const Vec3 f = d.moment(p);
       return (std::abs(f.x()) + std::abs(f.y())) / d.upper_mass(p);
     };
-    for (int k = 0; k < 4; ++k) glp_set_obj_coef(lp_.get(), static_cast<int>(d.n() + 1 + k), obj_scale_);
+    for (int k = 0; k < 4; ++k)
+      glp_set_obj_coef(lp_.get(), static_cast<int>(d.n() + 1 + k), obj_scale_);
     double mu = 0.0;
     double best = std::numeric_limits<double>::infinity();
     std::vector<double> best_phi;
@@ -378,8 +382,9 @@ std::size_t count_levels(std::vector<double> phi) {
 bool finite(const Vec3& v) { return v.allFinite(); }
 
 Error solver_failure(const char* what) {
-  return make_error(ErrorCode::kInfeasible,
-                    fmt::format("the infill LP solver failed ({}); try a coarser region grid", what));
+  return make_error(
+      ErrorCode::kInfeasible,
+      fmt::format("the infill LP solver failed ({}); try a coarser region grid", what));
 }
 
 }  // namespace
@@ -400,7 +405,8 @@ Result<InfillSolution> solve_infill(const InfillProblem& problem) {
   }
   for (const mass::Moments* m : {&p.movable_fixed_mass, &p.base_fixed_mass}) {
     if (!(std::isfinite(m->zeroth) && m->zeroth >= 0.0 && finite(m->first))) {
-      return make_error(ErrorCode::kInvalidArgument, "a fixed part has a negative or non-finite mass");
+      return make_error(ErrorCode::kInvalidArgument,
+                        "a fixed part has a negative or non-finite mass");
     }
   }
 
@@ -481,7 +487,8 @@ Result<InfillSolution> solve_infill(const InfillProblem& problem) {
         const Vec2 s = minimal + step * (interior - minimal);
         const Data moved = d.shifted(s);
         LpOutcome again = lowest_on_axis(moved, p.method, out.lp_iterations);
-        if (again.status == LpStatus::kFailed) return solver_failure("centre-of-mass LP, U shifted");
+        if (again.status == LpStatus::kFailed)
+          return solver_failure("centre-of-mass LP, U shifted");
         if (again.status == LpStatus::kOptimal) {
           shift = s;
           solved_data = moved;
@@ -510,9 +517,9 @@ Result<InfillSolution> solve_infill(const InfillProblem& problem) {
     }
   }
   if (cm.head<2>().norm() > p.axis_tolerance_mm) {
-    return make_error(ErrorCode::kInfeasible,
-                      fmt::format("the centre of mass stays {:.3f} mm off the axis",
-                                  cm.head<2>().norm()));
+    return make_error(
+        ErrorCode::kInfeasible,
+        fmt::format("the centre of mass stays {:.3f} mm off the axis", cm.head<2>().norm()));
   }
   out.center_of_mass_mm = cm;
   out.shift_mm = shift;

@@ -36,7 +36,7 @@ struct InfillProblem {
 };
 
 struct InfillSolution {
-  std::vector<double> fractions;  // φ_i, per region
+  std::vector<double> fractions;          // φ_i, per region
   Vec3 center_of_mass_mm = Vec3::Zero();  // whole toy, with U shifted
   // How U (its regions and its movable mass) was moved in x, y to put the centre of mass on
   // the axis when no fractions within the bounds could; zero when not needed.

@@ -1,9 +1,9 @@
 #include "design/base_shape.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
-
-#include <gtest/gtest.h>
 
 namespace rolypoly::design {
 namespace {
@@ -38,7 +38,8 @@ TEST(BaseShape, BaseAloneRightsItselfExactlyWhileArIsAtMostHalfRootThree) {
 // Paper Table 1 (L alone, PLA). The table prints a = 0.0346 and r = 28.86, which are √3/50 and
 // √3/0.06 rounded to its digits: the classification is tested at the printed values (they lie
 // within the 0.5 % limit band), the 60.00° amplitudes at the exact limit values (the printed
-// ones give 59.97° and 59.99°; the table's a·r = 0.8660 is also the exact √3/2). Models that fall have no amplitude ("—", the paper prints 0°).
+// ones give 59.97° and 59.99°; the table's a·r = 0.8660 is also the exact √3/2). Models that fall
+// have no amplitude ("—", the paper prints 0°).
 TEST(BaseShape, PaperTable1SameRadiusDifferentA) {
   const BaseShape m1{0.0292, 25.0}, m2{0.0346, 25.0}, m3{0.04, 25.0};
   EXPECT_EQ(classify_alone(m1), Balance::kRightsItself);

@@ -1,13 +1,13 @@
 #include "design/fit_base.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "design/base_shape.h"
 
@@ -25,9 +25,9 @@ struct Reference {
 
   double cm(double a, double r) const {
     const double m_l = 0.5 * density_g_mm3 * std::numbers::pi * a * (r * r) * (r * r);  // eq. 11
-    const double c_u = upper.centroid_above_interface_mm + a * r * r;                  // eq. 10
-    const double c_l = 2.0 / 3.0 * a * r * r;                                          // eq. 12
-    return (c_u * upper.mass_g + c_l * m_l) / (upper.mass_g + m_l);                    // eq. 13
+    const double c_u = upper.centroid_above_interface_mm + a * r * r;                   // eq. 10
+    const double c_l = 2.0 / 3.0 * a * r * r;                                           // eq. 12
+    return (c_u * upper.mass_g + c_l * m_l) / (upper.mass_g + m_l);                     // eq. 13
   }
   double objective(double a, double r) const {
     const double m_l = 0.5 * density_g_mm3 * std::numbers::pi * a * (r * r) * (r * r);
@@ -39,17 +39,19 @@ struct Reference {
   bool feasible(double a, double r, double slack = 0.0) const {
     const double h = a * r * r;
     return r >= limits.min_radius_mm - slack && r <= limits.max_radius_mm + slack &&
-           h >= limits.min_height_mm * (1 - slack) && h <= limits.max_total_height_mm * (1 + slack) &&
+           h >= limits.min_height_mm * (1 - slack) &&
+           h <= limits.max_total_height_mm * (1 + slack) &&
            2.0 * a * cm(a, r) <= limits.margin * (1 + slack);
   }
   // Best of an n × n grid over r and the base height h = a r², feasible samples only.
   double sampled_minimum(int n) const {
     double best = std::numeric_limits<double>::infinity();
     for (int i = 0; i < n; ++i) {
-      const double r = limits.min_radius_mm +
-                       (limits.max_radius_mm - limits.min_radius_mm) * i / (n - 1.0);
+      const double r =
+          limits.min_radius_mm + (limits.max_radius_mm - limits.min_radius_mm) * i / (n - 1.0);
       // The margin alone allows h ≤ r√(3·margin)/2 (c_M ≥ c_L).
-      const double h_cap = std::min(limits.max_total_height_mm, r * std::sqrt(3.0 * limits.margin) / 2.0);
+      const double h_cap =
+          std::min(limits.max_total_height_mm, r * std::sqrt(3.0 * limits.margin) / 2.0);
       for (int j = 0; j < n; ++j) {
         const double h = limits.min_height_mm + (h_cap - limits.min_height_mm) * j / (n - 1.0);
         const double a = h / (r * r);
@@ -78,9 +80,14 @@ std::vector<Case> cases() {
       {"margin inactive", {{25.0, 20.0, 20.0, 60.0}, {0.2, 0.2, 0.2}, bed}},
       {"no amplitude term", {{24.66, 30.0, 12.5, 95.0}, {0.2, 0.2, 0.0}, bed}},
       {"strong shape term", {{24.66, 30.0, 12.5, 95.0}, {2.0, 0.2, 6.0}, bed}},
-      {"bed limit active", {{400.0, 60.0, 40.0, 150.0}, {}, {.max_radius_mm = 40.0, .max_total_height_mm = 250.0}}},
-      {"height limit active", {{400.0, 60.0, 40.0, 150.0}, {}, {.max_radius_mm = 110.0, .max_total_height_mm = 8.0}}},
-      {"margin at threshold", {{24.66, 30.0, 12.5, 95.0}, {}, {.max_radius_mm = 100.0, .max_total_height_mm = 200.0, .margin = 1.0}}},
+      {"bed limit active",
+       {{400.0, 60.0, 40.0, 150.0}, {}, {.max_radius_mm = 40.0, .max_total_height_mm = 250.0}}},
+      {"height limit active",
+       {{400.0, 60.0, 40.0, 150.0}, {}, {.max_radius_mm = 110.0, .max_total_height_mm = 8.0}}},
+      {"margin at threshold",
+       {{24.66, 30.0, 12.5, 95.0},
+        {},
+        {.max_radius_mm = 100.0, .max_total_height_mm = 200.0, .margin = 1.0}}},
   };
 }
 
@@ -103,7 +110,8 @@ TEST(FitBase, NoDenseSampleBeatsTheCertifiedOptimum) {
 }
 
 TEST(FitBase, ReportsTheTermsOfEquation23AtItsAnswer) {
-  const Reference ref{{24.66, 30.0, 12.5, 95.0}, {}, {.max_radius_mm = 100.0, .max_total_height_mm = 200.0}};
+  const Reference ref{
+      {24.66, 30.0, 12.5, 95.0}, {}, {.max_radius_mm = 100.0, .max_total_height_mm = 200.0}};
   const Result<BaseFit> fit = fit_base(ref.upper, kPla, ref.weights, ref.limits);
   ASSERT_TRUE(fit.ok());
   const double a = fit->shape.a_per_mm, r = fit->shape.radius_mm;
@@ -161,28 +169,39 @@ TEST(FitBase, TooSmallABedForATallHeavyUpperPartIsInfeasible) {
   EXPECT_EQ(fit.error().code, ErrorCode::kInfeasible);
   EXPECT_NE(fit.error().message.find("wider base"), std::string::npos) << fit.error().message;
   // The same part on a big bed is fine: a wide, heavy base holds it.
-  EXPECT_TRUE(fit_base(tall, kPla, {}, {.max_radius_mm = 150.0, .max_total_height_mm = 200.0}).ok());
+  EXPECT_TRUE(
+      fit_base(tall, kPla, {}, {.max_radius_mm = 150.0, .max_total_height_mm = 200.0}).ok());
 }
 
 TEST(FitBase, ContradictoryLimitsAreInfeasibleAndBadInputIsRefused) {
   const UpperPart u{24.66, 30.0, 12.5, 95.0};
-  EXPECT_EQ(fit_base(u, kPla, {}, {.max_radius_mm = 4.0, .max_total_height_mm = 200.0}).error().code,
-            ErrorCode::kInfeasible);
-  EXPECT_EQ(fit_base(u, kPla, {}, {.max_radius_mm = 100.0, .max_total_height_mm = 1.0}).error().code,
-            ErrorCode::kInfeasible);
-  EXPECT_EQ(fit_base(u, 0.0, {}, {.max_radius_mm = 100.0, .max_total_height_mm = 200.0}).error().code,
+  EXPECT_EQ(
+      fit_base(u, kPla, {}, {.max_radius_mm = 4.0, .max_total_height_mm = 200.0}).error().code,
+      ErrorCode::kInfeasible);
+  EXPECT_EQ(
+      fit_base(u, kPla, {}, {.max_radius_mm = 100.0, .max_total_height_mm = 1.0}).error().code,
+      ErrorCode::kInfeasible);
+  EXPECT_EQ(
+      fit_base(u, 0.0, {}, {.max_radius_mm = 100.0, .max_total_height_mm = 200.0}).error().code,
+      ErrorCode::kInvalidArgument);
+  EXPECT_EQ(fit_base({0.0, 30.0, 12.5, 95.0}, kPla, {},
+                     {.max_radius_mm = 100.0, .max_total_height_mm = 200.0})
+                .error()
+                .code,
             ErrorCode::kInvalidArgument);
-  EXPECT_EQ(fit_base({0.0, 30.0, 12.5, 95.0}, kPla, {}, {.max_radius_mm = 100.0, .max_total_height_mm = 200.0})
-                .error().code,
-            ErrorCode::kInvalidArgument);
-  EXPECT_EQ(fit_base(u, kPla, {-1.0, 0.2, 6.0}, {.max_radius_mm = 100.0, .max_total_height_mm = 200.0})
-                .error().code,
-            ErrorCode::kInvalidArgument);
-  EXPECT_EQ(fit_base(u, kPla, {}, {.max_radius_mm = 100.0, .max_total_height_mm = 200.0, .margin = 1.5})
-                .error().code,
-            ErrorCode::kInvalidArgument);
-  EXPECT_EQ(fit_base(u, kPla, {}, {.max_radius_mm = NAN, .max_total_height_mm = 200.0}).error().code,
-            ErrorCode::kInvalidArgument);
+  EXPECT_EQ(
+      fit_base(u, kPla, {-1.0, 0.2, 6.0}, {.max_radius_mm = 100.0, .max_total_height_mm = 200.0})
+          .error()
+          .code,
+      ErrorCode::kInvalidArgument);
+  EXPECT_EQ(
+      fit_base(u, kPla, {}, {.max_radius_mm = 100.0, .max_total_height_mm = 200.0, .margin = 1.5})
+          .error()
+          .code,
+      ErrorCode::kInvalidArgument);
+  EXPECT_EQ(
+      fit_base(u, kPla, {}, {.max_radius_mm = NAN, .max_total_height_mm = 200.0}).error().code,
+      ErrorCode::kInvalidArgument);
 }
 
 }  // namespace

@@ -1,14 +1,14 @@
 #include "design/infill_lp.h"
 
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <random>
 #include <vector>
-
-#include <Eigen/Dense>
-#include <gtest/gtest.h>
 
 namespace rolypoly::design {
 namespace {
@@ -33,7 +33,8 @@ mass::Moments point_mass(double mass_g, const Vec3& at) {
 // The base L (a = 0.02, r = 25, PLA): m = ½ρπar⁴, centroid ⅔ar² on the axis.
 mass::Moments paraboloid_base() {
   const double a = 0.02, r = 25.0;
-  return point_mass(0.5 * kPla * std::numbers::pi * a * std::pow(r, 4), Vec3(0, 0, 2.0 / 3.0 * a * r * r));
+  return point_mass(0.5 * kPla * std::numbers::pi * a * std::pow(r, 4),
+                    Vec3(0, 0, 2.0 / 3.0 * a * r * r));
 }
 
 // nx × ny × nz cells of `size` mm, centred on the axis, from height z0 up.
@@ -42,7 +43,8 @@ std::vector<mass::Moments> grid(int nx, int ny, int nz, double size, double z0) 
   for (int k = 0; k < nz; ++k) {
     for (int j = 0; j < ny; ++j) {
       for (int i = 0; i < nx; ++i) {
-        const Vec3 c((i - 0.5 * (nx - 1)) * size, (j - 0.5 * (ny - 1)) * size, z0 + (k + 0.5) * size);
+        const Vec3 c((i - 0.5 * (nx - 1)) * size, (j - 0.5 * (ny - 1)) * size,
+                     z0 + (k + 0.5) * size);
         cells.push_back(cube(c, size));
       }
     }
@@ -67,7 +69,8 @@ Vec3 centroid(const mass::Moments& m) { return m.first / m.zeroth; }
 Vec3 center_of_mass(const InfillProblem& p, const std::vector<double>& phi, const Vec2& s) {
   const Vec3 t(s.x(), s.y(), 0.0);
   double mass = p.movable_fixed_mass.zeroth + p.base_fixed_mass.zeroth;
-  Vec3 moment = p.movable_fixed_mass.first + p.movable_fixed_mass.zeroth * t + p.base_fixed_mass.first;
+  Vec3 moment =
+      p.movable_fixed_mass.first + p.movable_fixed_mass.zeroth * t + p.base_fixed_mass.first;
   for (std::size_t i = 0; i < phi.size(); ++i) {
     const double m = p.density_g_mm3 * phi[i] * p.region_volumes[i].zeroth;
     mass += m;
@@ -184,7 +187,8 @@ Enumerated enumerate(const InfillProblem& p, std::mt19937& rng) {
     for (std::size_t b = a + 1; b < n; ++b) {
       for (unsigned mask = 0; mask < (1u << n); ++mask) {
         if (mask & ((1u << a) | (1u << b))) continue;
-        for (std::size_t i = 0; i < n; ++i) phi[i] = (mask >> i) & 1u ? p.max_fraction : p.min_fraction;
+        for (std::size_t i = 0; i < n; ++i)
+          phi[i] = (mask >> i) & 1u ? p.max_fraction : p.min_fraction;
         if (try_free_pair(phi, a, b)) {
           out.best_height = std::min(out.best_height, center_of_mass(p, phi, Vec2::Zero()).z());
         }
@@ -217,7 +221,8 @@ InfillProblem random_problem(std::mt19937& rng, std::size_t regions) {
     moment += kPla * fraction(rng) * p.region_volumes.back().first;
   }
   const double shell_g = 4.0;
-  p.movable_fixed_mass = point_mass(shell_g, Vec3(-moment.x() / shell_g, -moment.y() / shell_g, 35.0));
+  p.movable_fixed_mass =
+      point_mass(shell_g, Vec3(-moment.x() / shell_g, -moment.y() / shell_g, 35.0));
   p.base_fixed_mass = paraboloid_base();
   return p;
 }
@@ -227,7 +232,8 @@ TEST(InfillLp, NoBoundCombinationOrRandomFeasiblePointIsLower) {
   for (int trial = 0; trial < 6; ++trial) {
     SCOPED_TRACE(trial);
     const InfillProblem p = random_problem(rng, 12);
-    for (FractionalMethod method : {FractionalMethod::kDinkelbach, FractionalMethod::kCharnesCooper}) {
+    for (FractionalMethod method :
+         {FractionalMethod::kDinkelbach, FractionalMethod::kCharnesCooper}) {
       InfillProblem q = p;
       q.method = method;
       const Result<InfillSolution> s = solve_infill(q);
@@ -275,10 +281,9 @@ TEST(InfillLp, OutOfReachOfTheDensitiesUIsShiftedByTheLeastL1Amount) {
 
 TEST(InfillLp, BothFormulationsFindTheSameOptimum) {
   std::mt19937 rng(11);
-  std::vector<InfillProblem> problems = {upright_problem(Vec3(0, 0, 45)),
-                                         upright_problem(Vec3(1.0, -0.3, 45)),
-                                         upright_problem(Vec3(9.0, 0.0, 45), 60.0),
-                                         random_problem(rng, 200)};
+  std::vector<InfillProblem> problems = {
+      upright_problem(Vec3(0, 0, 45)), upright_problem(Vec3(1.0, -0.3, 45)),
+      upright_problem(Vec3(9.0, 0.0, 45), 60.0), random_problem(rng, 200)};
   for (std::size_t k = 0; k < problems.size(); ++k) {
     SCOPED_TRACE(k);
     InfillProblem cc = problems[k];
