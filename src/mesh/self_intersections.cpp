@@ -306,9 +306,11 @@ bool for_each_grid_candidate(const std::vector<TriangleBox>& boxes,
       const Entry& e = entries[i];
       for (std::uint32_t j = i + 1; j < end; ++j) {
         const Entry& f = entries[j];
-        if (f.cell != e.cell || e.lo[0] > f.hi[0] || f.lo[0] > e.hi[0] || e.lo[1] > f.hi[1] ||
-            f.lo[1] > e.hi[1] || e.lo[2] > f.hi[2] || f.lo[2] > e.hi[2])
-          continue;
+        // Bitwise, not short-circuit: one hard-to-predict branch instead of seven.
+        const bool apart = (f.cell != e.cell) | (e.lo[0] > f.hi[0]) | (f.lo[0] > e.hi[0]) |
+                           (e.lo[1] > f.hi[1]) | (f.lo[1] > e.hi[1]) | (e.lo[2] > f.hi[2]) |
+                           (f.lo[2] > e.hi[2]);
+        if (apart) continue;
         // Only the cell holding the overlap's low corner reports the pair.
         if (pack(cell(std::max(e.lo[0], f.lo[0]), 0), cell(std::max(e.lo[1], f.lo[1]), 1),
                  cell(std::max(e.lo[2], f.lo[2]), 2)) != e.cell)

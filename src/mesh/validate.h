@@ -52,10 +52,14 @@ struct ValidationReport {
   std::size_t input_triangles = 0;
   std::size_t output_triangles = 0;
   std::size_t output_vertices = 0;
-  std::size_t shells = 0;  // edge-connected shells of the output
-  // Every defect found in the input, once per kind, counted after welding and before the
-  // other repairs. A kind whose places are only partly repaired appears twice: the
-  // repaired part and the rest.
+  std::size_t shells = 0;  // shells of the output: triangles joined through shared edges
+  // Every defect found, counted on the input after welding (as the test meshes' MANIFEST
+  // counts them): edges and shells before the triangle repairs, self-intersections after
+  // them plus the coincident pairs that removing duplicates repaired, orientation on what
+  // is left. A kind whose places are only partly repaired appears twice: the repaired
+  // part and the rest. kSeveralShells is information, not a fault: it counts the input's
+  // shells (triangles with a repeated index belong to none) and is marked repaired when
+  // the repairs leave one shell.
   std::vector<Defect> defects;
   // What was done, in order: "welded 17568 duplicate vertices", "removed 2 degenerate
   // triangles", "reoriented 120 triangles", "flipped 1 inverted shell".
@@ -87,12 +91,14 @@ struct ValidatedMesh {
 };
 
 // Welds vertices, drops degenerate (repeated index, zero area) and duplicate triangles,
-// makes orientation consistent per shell (BFS over manifold edges), flips shells that are
-// inverted (decided by nesting: a shell inside an odd number of closed shells points
-// inward), and detects open boundary, non-manifold edges and vertices, self-intersections
-// (exact predicates) and several shells. Progress stage: "validating".
-// Linear in the number of triangles apart from the self-intersection test (n log n
-// for a surface whose triangles have overlapping boxes only with their neighbours).
+// makes orientation consistent per shell (BFS over manifold edges), flips closed shells
+// that are inverted (decided by nesting: a shell inside an odd number of closed shells
+// points inward; open shells are left as they are), and detects open boundary,
+// non-manifold edges and vertices, self-intersections (exact predicates) and several
+// shells. Progress stage: "validating".
+// Cost: linear in the number of triangles for meshes of similar-sized triangles (hashing,
+// counting sorts, a uniform grid for self-intersection candidates), about 0.5 s for 576k
+// triangles; uneven meshes fall back to CGAL's O(n log³ n + pairs) box sweep.
 ValidatedMesh validate_and_repair(TriangleMesh soup, const ValidationOptions& options = {},
                                   const ProgressFn& progress = {});
 

@@ -246,6 +246,33 @@ TEST(Orient, InnerShellNestedInAnotherIsOrientedInward) {
   }
 }
 
+TEST(Orient, MoebiusStripCannotBeOrientedAndIsNotSolid) {
+  // A strip of 2n triangles whose ends are joined with a half twist.
+  const int n = 12;
+  TriangleMesh m;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * i / n, w = 0.5 * a;
+    const Vec3 centre(10 * std::cos(a), 10 * std::sin(a), 0);
+    const Vec3 across =
+        std::cos(w) * Vec3(std::cos(a), std::sin(a), 0) + std::sin(w) * Vec3(0, 0, 1);
+    m.vertices.push_back(centre - 2 * across);
+    m.vertices.push_back(centre + 2 * across);
+  }
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::uint32_t a = 2 * i, b = 2 * i + 1;
+    // The last quad joins the first with its sides swapped: the half twist.
+    const std::uint32_t c = i + 1 < n ? 2 * i + 2 : 1, d = i + 1 < n ? 2 * i + 3 : 0;
+    m.triangles.push_back({a, c, b});
+    m.triangles.push_back({b, c, d});
+  }
+  const ValidatedMesh v = validate_and_repair(m);
+  EXPECT_FALSE(v.report.is_solid);
+  EXPECT_TRUE(v.report.has_unrepaired(DefectKind::kInconsistentOrientation)) << describe(v.report);
+  EXPECT_EQ(v.report.count(DefectKind::kOpenBoundary), 2u * n);
+  EXPECT_EQ(v.report.count(DefectKind::kSelfIntersection), 0u);
+  EXPECT_NE(v.report.reason.find("non-orientable"), std::string::npos) << v.report.reason;
+}
+
 TEST(Validate, FinOnAnEdgeReportsANonManifoldEdge) {
   TriangleMesh m = test::box_mesh(Vec3(0, 0, 0), Vec3(1, 1, 1));
   m.vertices.push_back(Vec3(0.5, -1, -1));  // 8: a fin hanging off edge 0-1
