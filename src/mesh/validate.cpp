@@ -17,6 +17,7 @@ namespace rolypoly::mesh {
 namespace {
 
 constexpr std::size_t kPlacesShown = 3;
+constexpr std::size_t kMaxTriangles = 0xffffffffu / 3;
 constexpr const char* kEditors = "in a mesh editor such as Blender's 3D-Print toolbox or MeshLab";
 
 // "12, 40, 77 and 9 more": the first of `total` indices.
@@ -176,6 +177,16 @@ ValidatedMesh validate_and_repair(TriangleMesh soup, const ValidationOptions& op
   ValidationReport& r = result.report;
   r.input_triangles = soup.triangles.size();
   report_progress(progress, "validating", 0.0);
+
+  // Corners are numbered 3 t + c in 32 bits.
+  if (soup.triangles.size() > kMaxTriangles) {
+    r.reason = fmt::format(
+        "The mesh has {} triangles, more than the {} this tool handles; simplify it first "
+        "(e.g. Blender's Decimate modifier or MeshLab's quadric edge collapse).",
+        soup.triangles.size(), kMaxTriangles);
+    report_progress(progress, "validating", 1.0);
+    return result;
+  }
 
   // 1. Triangles must index existing, finite vertices.
   const std::size_t nv = soup.vertices.size();

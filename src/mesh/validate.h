@@ -8,7 +8,7 @@
 // shape to fix; they are reported, with what the user can do, and make `is_solid` false.
 //
 // Safe for untrusted input: any soup (empty, NaN or infinite coordinates, out-of-range
-// indices) gives a report, never undefined behaviour.
+// indices, more than 1,431,655,765 triangles) gives a report, never undefined behaviour.
 
 #include <cstddef>
 #include <string>
