@@ -446,6 +446,8 @@ struct Expected {
   const char* file;
   std::size_t boundary_edges, nonmanifold_edges, intersecting_pairs, shells;
   bool solid, inverted;
+  std::size_t degenerate = 0, duplicate = 0;
+  bool nonmanifold_vertex = false, reoriented = false;
 };
 
 // MANIFEST.md: counts after welding by position, self-intersections with exact predicates.
@@ -457,12 +459,12 @@ constexpr Expected kManifest[] = {
     {"lion_vase.stl", 0, 0, 0, 1, true, false},
     {"teapot_closed.stl", 0, 0, 0, 2, true, false},
     {"bunny_zipper.stl", 223, 0, 0, 1, false, false},
-    {"utah_teapot_newell.stl", 160, 0, 161, 4, false, false},
+    {"utah_teapot_newell.stl", 160, 0, 161, 4, false, false, 0, 0, true},
     {"owl_bottom_t10k_49884.stl", 0, 4, 617, 9, false, false},
     {"bunny_576k.stl", 0, 0, 0, 2, true, false},
     {"spot_flipped.stl", 0, 0, 0, 1, true, true},
     {"spot_holes.stl", 54, 0, 0, 1, false, false},
-    {"spot_defects.stl", 5, 5, 2, 2, false, false},
+    {"spot_defects.stl", 5, 5, 2, 2, false, false, 2, 2, true, true},  // sliver pinches a vertex
     {"spot_overlap.stl", 0, 0, 314, 2, false, false},
 };
 
@@ -481,10 +483,15 @@ TEST_P(SharedMeshes, ReportMatchesTheManifest) {
   EXPECT_EQ(r.count(DefectKind::kNonManifoldEdge), e.nonmanifold_edges);
   EXPECT_EQ(r.count(DefectKind::kSelfIntersection), e.intersecting_pairs);
   // The manifest counts the input's shells; the repairs can remove some (spot_defects'
-  // back-to-back pair), which the report tells as a repaired kSeveralShells.
+  // dangling collinear sliver), which the report tells as a repaired kSeveralShells.
   EXPECT_EQ(std::max<std::size_t>(1, r.count(DefectKind::kSeveralShells)), e.shells);
   EXPECT_EQ(r.is_solid, e.solid);
   EXPECT_EQ(r.count(DefectKind::kInverted) > 0, e.inverted);
+  EXPECT_EQ(r.count(DefectKind::kDegenerateTriangle), e.degenerate);
+  EXPECT_EQ(r.count(DefectKind::kDuplicateTriangle), e.duplicate);
+  EXPECT_EQ(r.count(DefectKind::kNonManifoldVertex) > 0, e.nonmanifold_vertex);
+  EXPECT_EQ(r.count(DefectKind::kInconsistentOrientation) > 0, e.reoriented);
+  EXPECT_EQ(r.input_triangles, soup->triangles.size());
   if (e.solid) {
     EXPECT_GT(mass::solid_moments(v.mesh).zeroth, 0.0);
   }
@@ -498,6 +505,21 @@ INSTANTIATE_TEST_SUITE_P(Validate, SharedMeshes, ::testing::ValuesIn(kManifest),
                              if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
                            return name;
                          });
+
+TEST(Validate, SpotFlippedIsRepairedToTheMassPropertiesOfSpot) {
+  const std::filesystem::path dir(ROLYPOLY_SHARED_MESHES_DIR);
+  if (!std::filesystem::exists(dir / "spot.stl")) GTEST_SKIP() << dir << " is absent";
+  const ValidatedMesh spot = validate_and_repair(*read_binary_stl(dir / "spot.stl"));
+  const ValidatedMesh flipped = validate_and_repair(*read_binary_stl(dir / "spot_flipped.stl"));
+  ASSERT_TRUE(flipped.report.is_solid) << describe(flipped.report);
+  const mass::Moments want = mass::solid_moments(spot.mesh);
+  const mass::Moments got = mass::solid_moments(flipped.mesh);
+  EXPECT_GT(got.zeroth, 0.0);
+  EXPECT_NEAR(got.zeroth, want.zeroth, 1e-12 * want.zeroth);
+  EXPECT_NEAR((got.centroid() - want.centroid()).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((got.inertia_about_centroid() - want.inertia_about_centroid()).norm(), 0.0,
+              1e-12 * want.inertia_about_centroid().norm());
+}
 
 TEST(ValidateSpeed, Bunny576kTakesWellUnderTwoSecondsOfCpu) {
 #if !defined(__OPTIMIZE__) || defined(__SANITIZE_ADDRESS__)
