@@ -1,13 +1,13 @@
 // rolypoly gcode-stats FILE.gcode: what a sliced file really deposits, per object and
 // feature, with skirt, brim, support and purge apart, and the slicer's own estimate.
 
+#include <fmt/core.h>
+
 #include <cmath>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-
-#include <fmt/core.h>
-#include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
 #include "cli/exit_codes.h"
@@ -27,7 +27,9 @@ struct GcodeStatsArgs {
   bool bead_below_nozzle = false;
 };
 
-nlohmann::ordered_json vec_json(const Vec3& v) { return nlohmann::ordered_json::array({v.x(), v.y(), v.z()}); }
+nlohmann::ordered_json vec_json(const Vec3& v) {
+  return nlohmann::ordered_json::array({v.x(), v.y(), v.z()});
+}
 
 nlohmann::ordered_json mat_json(const Mat3& m) {
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
@@ -82,8 +84,10 @@ nlohmann::ordered_json report_json(const gcode::ExtrusionReport& r, const GcodeS
   j["lines"] = r.lines;
   j["layers"] = r.layers;
   j["moves"] = r.moves;
-  j["estimated_time_s"] = r.estimated_time_s ? nlohmann::ordered_json(*r.estimated_time_s) : nullptr;
-  j["footer_filament_mm"] = r.footer_filament_mm ? nlohmann::ordered_json(*r.footer_filament_mm) : nullptr;
+  j["estimated_time_s"] =
+      r.estimated_time_s ? nlohmann::ordered_json(*r.estimated_time_s) : nullptr;
+  j["footer_filament_mm"] =
+      r.footer_filament_mm ? nlohmann::ordered_json(*r.footer_filament_mm) : nullptr;
   j["footer_filament_cm3"] =
       r.footer_filament_cm3 ? nlohmann::ordered_json(*r.footer_filament_cm3) : nullptr;
   j["model"] = totals_json(r.model_total, rho);
@@ -120,9 +124,12 @@ nlohmann::ordered_json report_json(const gcode::ExtrusionReport& r, const GcodeS
   }
   j["objects"] = objects;
   const auto& n = r.non_depositing;
-  j["non_depositing"] = {{"retracted_mm", n.retracted_mm}, {"retracts", n.retracts},
-                         {"primed_mm", n.primed_mm},       {"primes", n.primes},
-                         {"wiped_mm", n.wiped_mm},         {"wipes", n.wipes},
+  j["non_depositing"] = {{"retracted_mm", n.retracted_mm},
+                         {"retracts", n.retracts},
+                         {"primed_mm", n.primed_mm},
+                         {"primes", n.primes},
+                         {"wiped_mm", n.wiped_mm},
+                         {"wipes", n.wipes},
                          {"firmware_retracts", n.firmware_retracts},
                          {"firmware_unretracts", n.firmware_unretracts}};
   j["warnings"] = r.warnings;
@@ -162,18 +169,18 @@ void print_human(const gcode::ExtrusionReport& r, const GcodeStatsArgs& args) {
       fmt::print("    [{:>12.2f} {:>12.2f} {:>12.2f}]\n", inertia(i, 0), inertia(i, 1),
                  inertia(i, 2));
     }
-    fmt::print("  bounds ({:.2f}, {:.2f}, {:.2f}) – ({:.2f}, {:.2f}, {:.2f}) mm\n",
-               r.model_min.x(), r.model_min.y(), r.model_min.z(), r.model_max.x(),
-               r.model_max.y(), r.model_max.z());
+    fmt::print("  bounds ({:.2f}, {:.2f}, {:.2f}) – ({:.2f}, {:.2f}, {:.2f}) mm\n", r.model_min.x(),
+               r.model_min.y(), r.model_min.z(), r.model_max.x(), r.model_max.y(), r.model_max.z());
   }
   print_totals_line("", "excluded (not the part)", r.excluded_total, rho);
   fmt::print("\n  by class:\n");
   for (std::size_t c = 0; c < gcode::kFeatureClassCount; ++c) {
     if (r.by_class[c].moves == 0) continue;
     const auto cls = static_cast<gcode::FeatureClass>(c);
-    print_totals_line("    ", fmt::format("{}{}", gcode::to_string(cls),
-                                           gcode::is_model(cls) ? "" : " (excluded)"),
-                      r.by_class[c], rho);
+    print_totals_line(
+        "    ",
+        fmt::format("{}{}", gcode::to_string(cls), gcode::is_model(cls) ? "" : " (excluded)"),
+        r.by_class[c], rho);
   }
   for (const auto& [object, features] : r.by_object_and_feature) {
     fmt::print("\n  object {}:\n", object_name(object));
@@ -184,10 +191,11 @@ void print_human(const gcode::ExtrusionReport& r, const GcodeStatsArgs& args) {
     }
   }
   const auto& n = r.non_depositing;
-  fmt::print("\n  not deposited: retracted {:.1f} mm ({}), primed {:.1f} mm ({}), wiped {:.1f} mm "
-             "({}), firmware G10/G11 {}/{}\n",
-             n.retracted_mm, n.retracts, n.primed_mm, n.primes, n.wiped_mm, n.wipes,
-             n.firmware_retracts, n.firmware_unretracts);
+  fmt::print(
+      "\n  not deposited: retracted {:.1f} mm ({}), primed {:.1f} mm ({}), wiped {:.1f} mm "
+      "({}), firmware G10/G11 {}/{}\n",
+      n.retracted_mm, n.retracts, n.primed_mm, n.primes, n.wiped_mm, n.wipes, n.firmware_retracts,
+      n.firmware_unretracts);
   if (r.footer_filament_mm || r.footer_filament_cm3) {
     const double deposited_mm = r.model_total.filament_mm + r.excluded_total.filament_mm;
     fmt::print("  slicer's footer:");
@@ -212,9 +220,9 @@ void run(const GcodeStatsArgs& args, CommandContext& context) {
   terminal.finish_progress();
   if (!report.ok()) {
     const Error& e = report.error();
-    const char* hint = e.code == ErrorCode::kParse
-                           ? "give a G-code file as written by a slicer"
-                           : e.code == ErrorCode::kIo ? "check the path and its permissions" : "";
+    const char* hint = e.code == ErrorCode::kParse ? "give a G-code file as written by a slicer"
+                       : e.code == ErrorCode::kIo  ? "check the path and its permissions"
+                                                   : "";
     terminal.error(e, hint);
     context.exit_code = exit_code_for(e.code);
     return;

@@ -87,15 +87,24 @@ const Entry* find(std::string_view label) {
 
 std::string_view to_string(FeatureClass c) {
   switch (c) {
-    case FeatureClass::kWall: return "wall";
-    case FeatureClass::kSparseInfill: return "sparse infill";
-    case FeatureClass::kSolidInfill: return "solid infill";
-    case FeatureClass::kOtherModel: return "other model";
-    case FeatureClass::kSkirtBrim: return "skirt/brim";
-    case FeatureClass::kSupport: return "support";
-    case FeatureClass::kWipeTower: return "wipe tower";
-    case FeatureClass::kCustom: return "custom";
-    case FeatureClass::kUnlabelled: return "unlabelled";
+    case FeatureClass::kWall:
+      return "wall";
+    case FeatureClass::kSparseInfill:
+      return "sparse infill";
+    case FeatureClass::kSolidInfill:
+      return "solid infill";
+    case FeatureClass::kOtherModel:
+      return "other model";
+    case FeatureClass::kSkirtBrim:
+      return "skirt/brim";
+    case FeatureClass::kSupport:
+      return "support";
+    case FeatureClass::kWipeTower:
+      return "wipe tower";
+    case FeatureClass::kCustom:
+      return "custom";
+    case FeatureClass::kUnlabelled:
+      return "unlabelled";
   }
   return "unlabelled";
 }

@@ -16,9 +16,9 @@ enum class FeatureClass {
   kOtherModel,    // a label we do not know, counted as model (with a warning)
   kSkirtBrim,     // excluded from here on
   kSupport,
-  kWipeTower,     // wipe/prime tower, purge
-  kCustom,        // start/end code and purge lines the slicer labels "Custom"
-  kUnlabelled,    // extrusion before any feature label
+  kWipeTower,   // wipe/prime tower, purge
+  kCustom,      // start/end code and purge lines the slicer labels "Custom"
+  kUnlabelled,  // extrusion before any feature label
 };
 
 inline constexpr std::size_t kFeatureClassCount = 9;

@@ -1,8 +1,8 @@
 #include "gcode/gcode_line.h"
 
-#include <cstring>
-
 #include <fast_float/fast_float.h>
+
+#include <cstring>
 
 namespace rolypoly::gcode {
 namespace {
@@ -24,8 +24,17 @@ std::string_view trim(std::string_view s) {
 bool takes_text(char letter, int number) {
   if (letter != 'M') return false;
   switch (number) {
-    case 23: case 28: case 30: case 32: case 33: case 117: case 118: case 928: return true;
-    default: return false;
+    case 23:
+    case 28:
+    case 30:
+    case 32:
+    case 33:
+    case 117:
+    case 118:
+    case 928:
+      return true;
+    default:
+      return false;
   }
 }
 
@@ -134,7 +143,8 @@ struct Parser {
     star = std::string_view::npos;
     const char* const b = s.data();
     const void* semi = std::memchr(b, ';', s.size());
-    std::size_t end = semi ? static_cast<std::size_t>(static_cast<const char*>(semi) - b) : s.size();
+    std::size_t end =
+        semi ? static_cast<std::size_t>(static_cast<const char*>(semi) - b) : s.size();
     // Quoted strings are rare (M862.3 P "MK3S"): only then scan byte by byte.
     if (end > 0 && std::memchr(b, '"', end) != nullptr) {
       bool quoted = false;

@@ -36,7 +36,7 @@ struct GcodeLine {
   std::string_view text;     // free text of M117-like commands, arguments of extended ones
   std::string_view name;     // the word of an extended command
 
-  const char* error = nullptr;  // static message when kind == kError
+  const char* error = nullptr;   // static message when kind == kError
   std::size_t error_column = 0;  // 1-based column of the offending byte
 
   // Parameters, by upper-case letter. A letter may be present without a numeric value

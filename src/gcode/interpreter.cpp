@@ -1,11 +1,11 @@
 #include "gcode/interpreter.h"
 
+#include <fast_float/fast_float.h>
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
-
-#include <fast_float/fast_float.h>
-#include <fmt/core.h>
 
 namespace rolypoly::gcode {
 namespace {
@@ -77,11 +77,20 @@ std::optional<double> duration(std::string_view s) {
     if (!v || used >= s.size()) return std::nullopt;
     const char unit = s[used];
     switch (unit) {
-      case 'd': total += *v * 86400.0; break;
-      case 'h': total += *v * 3600.0; break;
-      case 'm': total += *v * 60.0; break;
-      case 's': total += *v; break;
-      default: return std::nullopt;
+      case 'd':
+        total += *v * 86400.0;
+        break;
+      case 'h':
+        total += *v * 3600.0;
+        break;
+      case 'm':
+        total += *v * 60.0;
+        break;
+      case 's':
+        total += *v;
+        break;
+      default:
+        return std::nullopt;
     }
     any = true;
     s = trim(s.substr(used + 1));
@@ -108,8 +117,11 @@ Status Interpreter::feed(std::string_view text) {
     case LineKind::kEmpty:
       if (!g.comment.empty()) comment(g.comment);
       return ok_status();
-    case LineKind::kCommand: return command(g);
-    case LineKind::kExtended: extended(g); return ok_status();
+    case LineKind::kCommand:
+      return command(g);
+    case LineKind::kExtended:
+      extended(g);
+      return ok_status();
     case LineKind::kError:
       return error(fmt::format("{} at column {}", g.error, g.error_column));
   }
@@ -146,8 +158,8 @@ void Interpreter::comment(std::string_view c) {
       if (starts_with(c, "FLAVOR:")) {
         info_.flavor = std::string(trim(c.substr(7)));
         // Cura's UltiGCode and "(Volumetric)" flavours give E in mm³.
-        flavor_volumetric_ = info_.flavor == "UltiGCode" ||
-                             info_.flavor.find("Volumetric") != std::string::npos;
+        flavor_volumetric_ =
+            info_.flavor == "UltiGCode" || info_.flavor.find("Volumetric") != std::string::npos;
         return;
       }
       if (starts_with(c, "Filament used:")) {  // Cura: "0.71392m", "0m" when unknown
@@ -178,7 +190,8 @@ void Interpreter::comment(std::string_view c) {
         info_.slicer = std::string(trim(c.substr(15)));
       }
       return;
-    default: break;
+    default:
+      break;
   }
   if (starts_with(c, "feature ")) return set_feature(trim(c.substr(8)));  // Simplify3D
   if (starts_with(c, "printing object ")) return set_object(trim(c.substr(16)));
@@ -243,19 +256,29 @@ Status Interpreter::command(const GcodeLine& g) {
   if (g.letter == 'G') {
     switch (g.number) {
       case 0:
-      case 1: return move(g);
+      case 1:
+        return move(g);
       case 2:
-      case 3: return arc(g, g.number == 2);
+      case 3:
+        return arc(g, g.number == 2);
       case 10:
         // G10 with P or L sets tool offsets and temperatures (RepRapFirmware).
         if (!g.has('P') && !g.has('L')) ++events_.firmware_retracts;
         return ok_status();
-      case 11: ++events_.firmware_unretracts; return ok_status();
+      case 11:
+        ++events_.firmware_unretracts;
+        return ok_status();
       case 17:
       case 18:
-      case 19: plane_ = g.number; return ok_status();
-      case 20: inches_ = true; return ok_status();
-      case 21: inches_ = false; return ok_status();
+      case 19:
+        plane_ = g.number;
+        return ok_status();
+      case 20:
+        inches_ = true;
+        return ok_status();
+      case 21:
+        inches_ = false;
+        return ok_status();
       case 28: {
         const bool all = !g.has('X') && !g.has('Y') && !g.has('Z');
         for (int a = 0; a < 3; ++a) {
@@ -263,8 +286,14 @@ Status Interpreter::command(const GcodeLine& g) {
         }
         return ok_status();
       }
-      case 90: axes_relative_ = false; e_relative_override_.reset(); return ok_status();
-      case 91: axes_relative_ = true; e_relative_override_.reset(); return ok_status();
+      case 90:
+        axes_relative_ = false;
+        e_relative_override_.reset();
+        return ok_status();
+      case 91:
+        axes_relative_ = true;
+        e_relative_override_.reset();
+        return ok_status();
       case 92: {
         const double scale = inches_ ? kInch : 1.0;
         const bool none = !g.has('X') && !g.has('Y') && !g.has('Z') && !g.has('E');
@@ -279,13 +308,18 @@ Status Interpreter::command(const GcodeLine& g) {
         if (none || g.has('E')) e_ = g.value_or('E', 0.0) * scale;
         return ok_status();
       }
-      default: return ok_status();
+      default:
+        return ok_status();
     }
   }
   if (g.letter == 'M') {
     switch (g.number) {
-      case 82: e_relative_override_ = false; return ok_status();
-      case 83: e_relative_override_ = true; return ok_status();
+      case 82:
+        e_relative_override_ = false;
+        return ok_status();
+      case 83:
+        e_relative_override_ = true;
+        return ok_status();
       case 200:
         // Marlin: D>0 sets the filament diameter and turns volumetric E on, D0 off; S0/S1
         // switch it with the stored diameter.
@@ -302,7 +336,8 @@ Status Interpreter::command(const GcodeLine& g) {
           }
         }
         return ok_status();
-      default: return ok_status();
+      default:
+        return ok_status();
     }
   }
   return ok_status();

@@ -45,17 +45,17 @@ struct ExtruderEvents {
 
 // What the file says about itself, from comments and commands.
 struct FileInfo {
-  std::string slicer;  // "PrusaSlicer 2.5.0", "Cura_SteamEngine 4.13.0"
-  std::string flavor;  // Cura's ;FLAVOR:
+  std::string slicer;                          // "PrusaSlicer 2.5.0", "Cura_SteamEngine 4.13.0"
+  std::string flavor;                          // Cura's ;FLAVOR:
   std::optional<double> filament_diameter_mm;  // ; filament_diameter = 1.75
   bool config_volumetric_e = false;            // ; use_volumetric_e = 1 (whole file)
-  std::optional<double> time_normal_s;   // ; estimated printing time (normal mode) = ...
-  std::optional<double> time_header_s;   // Cura ;TIME:
-  std::optional<double> time_elapsed_s;  // Cura's last ;TIME_ELAPSED:
-  std::optional<double> footer_filament_mm;   // ; filament used [mm], ;Filament used: ..m
-  std::optional<double> footer_filament_cm3;  // ; filament used [cm3], ;MATERIAL: (mm³/1000)
-  std::size_t layer_changes = 0;  // ;LAYER_CHANGE
-  std::size_t layer_markers = 0;  // ;LAYER:n
+  std::optional<double> time_normal_s;         // ; estimated printing time (normal mode) = ...
+  std::optional<double> time_header_s;         // Cura ;TIME:
+  std::optional<double> time_elapsed_s;        // Cura's last ;TIME_ELAPSED:
+  std::optional<double> footer_filament_mm;    // ; filament used [mm], ;Filament used: ..m
+  std::optional<double> footer_filament_cm3;   // ; filament used [cm3], ;MATERIAL: (mm³/1000)
+  std::size_t layer_changes = 0;               // ;LAYER_CHANGE
+  std::size_t layer_markers = 0;               // ;LAYER:n
 };
 
 class ExtrusionSink {
@@ -67,7 +67,7 @@ class ExtrusionSink {
 };
 
 struct InterpreterOptions {
-  double arc_tolerance_mm = 0.001;   // largest distance of a chord from its arc
+  double arc_tolerance_mm = 0.001;  // largest distance of a chord from its arc
   std::size_t max_arc_segments = 4096;
 };
 

@@ -1,6 +1,7 @@
 #include "gcode/line_reader.h"
 
 #include <fcntl.h>
+#include <fmt/core.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -9,8 +10,6 @@
 #include <cstring>
 #include <string>
 #include <vector>
-
-#include <fmt/core.h>
 
 namespace rolypoly::gcode {
 namespace {
@@ -90,10 +89,10 @@ Status run(Source& source, std::uint64_t total_bytes, const std::string& name,
     ++line_no;
     if (static_cast<std::size_t>(e - b) <= max_line) return on_line(strip_cr(b, e), line_no);
     if (!is_comment_start(b, e)) {
-      return make_error(ErrorCode::kLimit,
-                        fmt::format("line longer than {} bytes: not G-code a slicer writes",
-                                    max_line),
-                        fmt::format("line {}", line_no));
+      return make_error(
+          ErrorCode::kLimit,
+          fmt::format("line longer than {} bytes: not G-code a slicer writes", max_line),
+          fmt::format("line {}", line_no));
     }
     ++truncated;
     return on_line(std::string_view(b, max_line), line_no);
@@ -144,9 +143,9 @@ Status run(Source& source, std::uint64_t total_bytes, const std::string& name,
     end += static_cast<std::size_t>(got);
     consumed += static_cast<std::uint64_t>(got);
     if (consumed > limits.max_file_bytes) {
-      return make_error(ErrorCode::kLimit,
-                        fmt::format("file larger than the limit of {} bytes", limits.max_file_bytes),
-                        name);
+      return make_error(
+          ErrorCode::kLimit,
+          fmt::format("file larger than the limit of {} bytes", limits.max_file_bytes), name);
     }
     if (progress && total_bytes > 0 && consumed >= next_report) {
       report_progress(progress, "reading G-code", static_cast<double>(consumed) / total_bytes);
@@ -160,8 +159,8 @@ Status run(Source& source, std::uint64_t total_bytes, const std::string& name,
 
 }  // namespace
 
-Status read_lines(const std::filesystem::path& path, const LineLimits& limits, const LineFn& on_line,
-                  const ProgressFn& progress, std::size_t* truncated_lines) {
+Status read_lines(const std::filesystem::path& path, const LineLimits& limits,
+                  const LineFn& on_line, const ProgressFn& progress, std::size_t* truncated_lines) {
   const std::string name = path.string();
   const int fd = ::open(name.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) {

@@ -27,8 +27,9 @@ using LineFn = std::function<Status(std::string_view line, std::size_t line_no)>
 // max_line_bytes is cut to its first max_line_bytes bytes (`truncated_lines` counts them);
 // any other over-long line is a kLimit error, as is a file over max_file_bytes.
 // `progress` sees ("reading G-code", fraction of the file).
-Status read_lines(const std::filesystem::path& path, const LineLimits& limits, const LineFn& on_line,
-                  const ProgressFn& progress = {}, std::size_t* truncated_lines = nullptr);
+Status read_lines(const std::filesystem::path& path, const LineLimits& limits,
+                  const LineFn& on_line, const ProgressFn& progress = {},
+                  std::size_t* truncated_lines = nullptr);
 
 // The same rules over text already in memory.
 Status split_lines(std::string_view text, const LineLimits& limits, const LineFn& on_line,

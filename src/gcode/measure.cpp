@@ -1,11 +1,11 @@
 #include "gcode/measure.h"
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <cmath>
 #include <memory>
 #include <utility>
-
-#include <fmt/core.h>
 
 #include "gcode/interpreter.h"
 #include "gcode/line_reader.h"
@@ -88,7 +88,7 @@ struct Accumulator {
 
 // How E units become mm³ and filament mm at the end, when the trailing config is known.
 struct Conversion {
-  double area_mm2 = 0.0;          // 0 when no diameter is known
+  double area_mm2 = 0.0;              // 0 when no diameter is known
   bool linear_is_volumetric = false;  // ; use_volumetric_e = 1
 
   double linear_scale() const { return linear_is_volumetric ? 1.0 : area_mm2; }
@@ -240,9 +240,9 @@ class Measurer final : public ExtrusionSink {
     auto it = features.find(feature);
     if (it == features.end()) {
       if (++labels_ > options_.max_labels) {
-        error_ = make_error(ErrorCode::kLimit,
-                            fmt::format("more than {} distinct object and feature labels",
-                                        options_.max_labels));
+        error_ = make_error(
+            ErrorCode::kLimit,
+            fmt::format("more than {} distinct object and feature labels", options_.max_labels));
         current_ = nullptr;
         return;
       }
@@ -273,7 +273,9 @@ class Measurer final : public ExtrusionSink {
     const double len = d.norm();
     const double step = options_.region_step_mm > 0 ? options_.region_step_mm : len;
     const double wanted = std::ceil(len / step);
-    const std::size_t n = wanted < 1 ? 1 : wanted > 100000 ? 100000 : static_cast<std::size_t>(wanted);
+    const std::size_t n = wanted < 1        ? 1
+                          : wanted > 100000 ? 100000
+                                            : static_cast<std::size_t>(wanted);
     const std::size_t c = static_cast<std::size_t>(class_);
     Vec3 a = from;
     for (std::size_t k = 1; k <= n; ++k) {
@@ -285,9 +287,9 @@ class Measurer final : public ExtrusionSink {
         if (static_cast<std::size_t>(region) >= regions_.size()) regions_.resize(region + 1);
         regions_[static_cast<std::size_t>(region)][c].add(a, b, e / n, vol, origin_);
       } else if (!error_) {
-        error_ = make_error(ErrorCode::kInvalidArgument,
-                            fmt::format("region index {} is beyond the limit of {}", region,
-                                        options_.max_regions));
+        error_ = make_error(
+            ErrorCode::kInvalidArgument,
+            fmt::format("region index {} is beyond the limit of {}", region, options_.max_regions));
       }
       a = b;
     }
@@ -323,8 +325,8 @@ Error placed(Error e, std::string_view name) {
 
 template <class Read>
 Result<ExtrusionReport> measure(const ReadOptions& options, std::string_view name, Read read) {
-  if (options.filament_diameter_mm && !(*options.filament_diameter_mm > 0.0 &&
-                                        *options.filament_diameter_mm < 100.0)) {
+  if (options.filament_diameter_mm &&
+      !(*options.filament_diameter_mm > 0.0 && *options.filament_diameter_mm < 100.0)) {
     return make_error(ErrorCode::kInvalidArgument,
                       "the filament diameter must be a positive number of millimetres");
   }
@@ -337,17 +339,20 @@ Result<ExtrusionReport> measure(const ReadOptions& options, std::string_view nam
   limits.max_line_bytes = options.max_line_bytes;
   limits.max_file_bytes = options.max_file_bytes;
   std::size_t truncated = 0;
-  Status s = read(limits, [&](std::string_view line, std::size_t line_no) -> Status {
-    (void)line_no;
-    Status fed = interpreter.feed(line);
-    if (!fed.ok()) return fed;
-    if (const Error* e = measurer.error()) {
-      Error copy = *e;
-      copy.where = fmt::format("line {}", interpreter.lines());
-      return copy;
-    }
-    return ok_status();
-  }, &truncated);
+  Status s = read(
+      limits,
+      [&](std::string_view line, std::size_t line_no) -> Status {
+        (void)line_no;
+        Status fed = interpreter.feed(line);
+        if (!fed.ok()) return fed;
+        if (const Error* e = measurer.error()) {
+          Error copy = *e;
+          copy.where = fmt::format("line {}", interpreter.lines());
+          return copy;
+        }
+        return ok_status();
+      },
+      &truncated);
   if (!s.ok()) return placed(s.error(), name);
   if (interpreter.moves() == 0) {
     return make_error(ErrorCode::kParse, "no G-code moves (G0/G1/G2/G3): is this a G-code file?",

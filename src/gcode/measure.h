@@ -29,10 +29,10 @@
 namespace rolypoly::gcode {
 
 struct FeatureTotals {
-  mass::Moments volume;        // mm³, about the G-code origin (the slicer's bed frame)
-  double filament_mm = 0.0;    // filament length pushed for these moves
-  double path_mm = 0.0;        // length of the extruding path
-  std::size_t moves = 0;       // extruding pieces (an arc's chords count one each)
+  mass::Moments volume;      // mm³, about the G-code origin (the slicer's bed frame)
+  double filament_mm = 0.0;  // filament length pushed for these moves
+  double path_mm = 0.0;      // length of the extruding path
+  std::size_t moves = 0;     // extruding pieces (an arc's chords count one each)
 
   FeatureTotals& operator+=(const FeatureTotals& o);
 };
@@ -59,15 +59,15 @@ struct ExtrusionReport {
   ClassTotals outside_regions;
 
   NonDepositing non_depositing;
-  double filament_diameter_mm = 0.0;  // 0 when unknown and unneeded (all E volumetric)
-  std::string filament_diameter_source;  // "caller", "file", ""
-  bool volumetric = false;               // some E was volumetric
+  double filament_diameter_mm = 0.0;       // 0 when unknown and unneeded (all E volumetric)
+  std::string filament_diameter_source;    // "caller", "file", ""
+  bool volumetric = false;                 // some E was volumetric
   std::optional<double> estimated_time_s;  // the slicer's own estimate
   std::size_t lines = 0, layers = 0, moves = 0, truncated_comment_lines = 0;
   std::string slicer;  // "PrusaSlicer 2.5.0", "Cura_SteamEngine 4.13.0"
   std::string flavor;  // Cura's ;FLAVOR:
   std::optional<double> footer_filament_mm, footer_filament_cm3;  // the slicer's totals
-  Vec3 model_min = Vec3::Zero(), model_max = Vec3::Zero();  // deposit bounds, model classes
+  Vec3 model_min = Vec3::Zero(), model_max = Vec3::Zero();        // deposit bounds, model classes
   std::vector<std::string> warnings;  // unknown labels, unlabelled material
 };
 
@@ -85,7 +85,7 @@ struct ReadOptions {
   // (nozzle z minus the previous layer's, from the deposits themselves; not for vase mode).
   // Off by default: moments are then those of the nozzle path, the usual convention.
   bool bead_below_nozzle = false;
-  RegionClassifier region_of;  // optional
+  RegionClassifier region_of;   // optional
   double region_step_mm = 0.5;  // deposits are cut into pieces this long for region_of
   std::size_t max_regions = 1 << 20;
 };

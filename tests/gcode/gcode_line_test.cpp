@@ -1,11 +1,11 @@
 #include "gcode/gcode_line.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdint>
 #include <random>
 #include <string>
-
-#include <gtest/gtest.h>
 
 namespace rolypoly::gcode {
 namespace {
@@ -141,14 +141,17 @@ TEST(ParseGcodeLine, RejectsGarbageWithAColumn) {
     std::size_t column;
   };
   for (const Case c : {Case{"hello world", 1}, Case{"solid cube", 1}, Case{"G1 X1.2.3", 5},
-                       Case{"G1 X-", 5}, Case{"G1 X--1", 5}, Case{"G1 X1 #", 7},
-                       Case{"123", 1}, Case{"G1 X99999999999999999999", 5}, Case{"G1 ?", 4}}) {
+                       Case{"G1 X-", 5}, Case{"G1 X--1", 5}, Case{"G1 X1 #", 7}, Case{"123", 1},
+                       Case{"G1 X99999999999999999999", 5}, Case{"G1 ?", 4}}) {
     const GcodeLine g = parse_gcode_line(c.text);
     EXPECT_EQ(g.kind, LineKind::kError) << c.text;
     EXPECT_NE(g.error, nullptr) << c.text;
     EXPECT_EQ(g.error_column, c.column) << c.text;
   }
-  const std::string binary("\x7f" "ELF\x02\x01\x01\x00", 8);
+  const std::string binary(
+      "\x7f"
+      "ELF\x02\x01\x01\x00",
+      8);
   EXPECT_EQ(parse_gcode_line(binary).kind, LineKind::kError);
   const std::string nul("G1 X1\0Y2", 8);
   EXPECT_EQ(parse_gcode_line(nul).kind, LineKind::kError);

@@ -1,5 +1,6 @@
 // `rolypoly gcode-stats` end to end: exit codes, the JSON report, errors on stderr.
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -7,11 +8,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -63,7 +62,8 @@ class GcodeStatsCli : public ::testing::Test {
   fs::path dir_;
 };
 
-const std::string kFixture = std::string(ROLYPOLY_TEST_DATA_DIR) + "/gcode/square_two_features.gcode";
+const std::string kFixture =
+    std::string(ROLYPOLY_TEST_DATA_DIR) + "/gcode/square_two_features.gcode";
 
 TEST_F(GcodeStatsCli, PrintsAHumanSummaryWithUnits) {
   const CliRun r = run("'" + kFixture + "'");

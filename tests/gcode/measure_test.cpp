@@ -4,11 +4,11 @@
 
 #include "gcode/measure.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <random>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "gcode/interpreter.h"
 #include "gcode/line_reader.h"
@@ -303,7 +303,7 @@ TEST(GcodeConventions, ReadsLayersTimesFootersAndTheSlicer) {
   EXPECT_EQ(r.flavor, "Marlin");
   EXPECT_EQ(r.layers, 2u);
   EXPECT_DOUBLE_EQ(*r.estimated_time_s, 20.25);  // the placeholder ;TIME:6666 is not it
-  EXPECT_FALSE(r.footer_filament_mm);             // nor is "0m"
+  EXPECT_FALSE(r.footer_filament_mm);            // nor is "0m"
   r = measured(";TIME:3600\n;Filament used: 1.5m, 0.25m\n;TYPE:FILL\nG1 X1 E1\n");
   EXPECT_DOUBLE_EQ(*r.estimated_time_s, 3600);
   EXPECT_DOUBLE_EQ(*r.footer_filament_mm, 1750);
@@ -311,8 +311,8 @@ TEST(GcodeConventions, ReadsLayersTimesFootersAndTheSlicer) {
 
 TEST(GcodeConventions, RegionClassifierSplitsLongMoves) {
   ReadOptions o;
-  o.region_of = box_classifier({{Vec3(-1, -1, -1), Vec3(5, 1, 1), 0},
-                                {Vec3(5, -1, -1), Vec3(10, 1, 1), 1}});
+  o.region_of =
+      box_classifier({{Vec3(-1, -1, -1), Vec3(5, 1, 1), 0}, {Vec3(5, -1, -1), Vec3(10, 1, 1), 1}});
   o.region_step_mm = 0.5;
   const ExtrusionReport r = measured(";TYPE:Internal infill\nG1 X10 E10\nG1 X12 E12\n", o);
   ASSERT_EQ(r.by_region.size(), 2u);
@@ -350,7 +350,8 @@ TEST(GcodeReader, LongLinesAreLimited) {
   // An over-long comment (PrusaSlicer's config can be long) is cut, not refused.
   o.filament_diameter_mm = kUnitAreaDiameter;
   auto r = measure_gcode_text(
-      ";TYPE:Perimeter\n; " + std::string(5000, 'x') + "\nG1 X1 E1\n; " + std::string(3000, 'y'), o);
+      ";TYPE:Perimeter\n; " + std::string(5000, 'x') + "\nG1 X1 E1\n; " + std::string(3000, 'y'),
+      o);
   ASSERT_TRUE(r.ok()) << r.error().describe();
   EXPECT_EQ(r->truncated_comment_lines, 2u);
   EXPECT_NEAR(r->model_total.volume.zeroth, 1, 1e-12);
@@ -392,9 +393,15 @@ TEST(GcodeReader, SurvivesMutatedFiles) {
     for (int e = 0; e < edits && !text.empty(); ++e) {
       const std::size_t at = rng() % text.size();
       switch (rng() % 3) {
-        case 0: text[at] = alphabet[rng() % alphabet.size()]; break;
-        case 1: text.insert(at, 1, static_cast<char>(rng() % 256)); break;
-        default: text.erase(at, 1 + rng() % 8); break;
+        case 0:
+          text[at] = alphabet[rng() % alphabet.size()];
+          break;
+        case 1:
+          text.insert(at, 1, static_cast<char>(rng() % 256));
+          break;
+        default:
+          text.erase(at, 1 + rng() % 8);
+          break;
       }
     }
     auto r = measure_gcode_text(text);

@@ -11,6 +11,7 @@
 // used:, Filament (mm^3)) are printed on stderr; the file keeps placeholders. The model
 // lands with its STL origin at the bed centre (50, 50).
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -22,8 +23,6 @@
 #include <optional>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "gcode/measure.h"
 
@@ -140,15 +139,16 @@ double deposited_filament_mm(const ExtrusionReport& r) {
   return r.model_total.filament_mm + r.excluded_total.filament_mm;
 }
 
-#define SKIP_WITHOUT(program)                                        \
+#define SKIP_WITHOUT(program) \
   if (!have_program(program)) GTEST_SKIP() << program " is not installed"
 
 constexpr double kSolidCube = 20.0 * 20.0 * 20.0;
 
 TEST_F(GcodeSlicers, PrusaSlicerCubeMatchesItsFooterAndCentre) {
   SKIP_WITHOUT("prusa-slicer");
-  const auto path = prusa("cube20", "--fill-density 20% --perimeters 2 --skirts 0 "
-                                    "--layer-height 0.2 --first-layer-height 0.2");
+  const auto path = prusa("cube20",
+                          "--fill-density 20% --perimeters 2 --skirts 0 "
+                          "--layer-height 0.2 --first-layer-height 0.2");
   ASSERT_TRUE(path);
   const ExtrusionReport r = measure_ok(*path);
   EXPECT_EQ(r.slicer, "PrusaSlicer 2.5.0");
@@ -190,8 +190,10 @@ TEST_F(GcodeSlicers, PrusaSlicerSkirtAndBrimAreExcluded) {
 
 TEST_F(GcodeSlicers, PrusaSlicerFullInfillIsNearlyTheSolidCube) {
   SKIP_WITHOUT("prusa-slicer");
-  const auto path = prusa("solid", "--fill-density 100% --fill-pattern rectilinear --skirts 0 --layer-height 0.2 "
-                                   "--first-layer-height 0.2");
+  const auto path =
+      prusa("solid",
+            "--fill-density 100% --fill-pattern rectilinear --skirts 0 --layer-height 0.2 "
+            "--first-layer-height 0.2");
   ASSERT_TRUE(path);
   const ExtrusionReport r = measure_ok(*path);
   EXPECT_NEAR(r.model_total.volume.zeroth / kSolidCube, 1.0, 0.10);
@@ -201,9 +203,10 @@ TEST_F(GcodeSlicers, PrusaSlicerFullInfillIsNearlyTheSolidCube) {
 TEST_F(GcodeSlicers, PrusaSlicerRelativeVolumetricFirmwareRetraction) {
   SKIP_WITHOUT("prusa-slicer");
   const auto plain = prusa("plain", "--fill-density 20% --skirts 0");
-  const auto odd = prusa("odd", "--fill-density 20% --skirts 0 --use-relative-e-distances "
-                                "--layer-gcode \"G92 E0\" --use-volumetric-e "
-                                "--use-firmware-retraction");
+  const auto odd = prusa("odd",
+                         "--fill-density 20% --skirts 0 --use-relative-e-distances "
+                         "--layer-gcode \"G92 E0\" --use-volumetric-e "
+                         "--use-firmware-retraction");
   const auto wiping = prusa("wiping", "--fill-density 20% --skirts 0 --wipe");
   ASSERT_TRUE(plain && odd && wiping);
   const ExtrusionReport a = measure_ok(*plain), b = measure_ok(*odd), w = measure_ok(*wiping);
@@ -218,8 +221,9 @@ TEST_F(GcodeSlicers, PrusaSlicerRelativeVolumetricFirmwareRetraction) {
 
 TEST_F(GcodeSlicers, PrusaSlicerObjectLabelsSplitCopies) {
   SKIP_WITHOUT("prusa-slicer");
-  const auto path = prusa("copies", "--gcode-label-objects --duplicate 2 --fill-density 20% "
-                                    "--skirts 0");
+  const auto path = prusa("copies",
+                          "--gcode-label-objects --duplicate 2 --fill-density 20% "
+                          "--skirts 0");
   ASSERT_TRUE(path);
   const ExtrusionReport r = measure_ok(*path);
   ASSERT_EQ(r.by_object_and_feature.size(), 2u);
@@ -270,8 +274,9 @@ TEST_F(GcodeSlicers, RegionsOfTheCubeShareItsMaterial) {
 TEST_F(GcodeSlicers, CuraEngineCubeMatchesItsTotalsAndCentre) {
   SKIP_WITHOUT("CuraEngine");
   // Lines at 20 %: 0.4 mm × 100 / 20.
-  const auto run = cura("cura20", "-s infill_pattern=lines -s infill_line_distance=2 "
-                                  "-s adhesion_type=skirt");
+  const auto run = cura("cura20",
+                        "-s infill_pattern=lines -s infill_line_distance=2 "
+                        "-s adhesion_type=skirt");
   ASSERT_TRUE(run);
   ReadOptions o;
   o.filament_diameter_mm = 2.85;
@@ -296,24 +301,26 @@ TEST_F(GcodeSlicers, CuraEngineCubeMatchesItsTotalsAndCentre) {
 
 TEST_F(GcodeSlicers, CuraEngineFullInfillIsNearlyTheSolidCube) {
   SKIP_WITHOUT("CuraEngine");
-  const auto run = cura("cura100", "-s infill_pattern=lines -s infill_line_distance=0.4 "
-                                   "-s adhesion_type=none");
+  const auto run = cura("cura100",
+                        "-s infill_pattern=lines -s infill_line_distance=0.4 "
+                        "-s adhesion_type=none");
   ASSERT_TRUE(run);
   ReadOptions o;
   o.filament_diameter_mm = 2.85;
   const ExtrusionReport r = measure_ok(run->gcode, o);
   EXPECT_NEAR(r.model_total.volume.zeroth / kSolidCube, 1.0, 0.10);
-  EXPECT_NEAR(r.model_total.volume.zeroth / *number_after(run->log, "Filament (mm^3):"), 1.0,
-              1e-3);
+  EXPECT_NEAR(r.model_total.volume.zeroth / *number_after(run->log, "Filament (mm^3):"), 1.0, 1e-3);
 }
 
 TEST_F(GcodeSlicers, CuraEngineVolumetricFlavourAgreesWithMarlin) {
   SKIP_WITHOUT("CuraEngine");
-  const std::string common = "-s infill_pattern=lines -s infill_line_distance=2 "
-                             "-s adhesion_type=none ";
+  const std::string common =
+      "-s infill_pattern=lines -s infill_line_distance=2 "
+      "-s adhesion_type=none ";
   const auto marlin = cura("marlin", common);
-  const auto ulti = cura("ulti", common + "-s machine_gcode_flavor=UltiGCode "
-                                           "-s machine_firmware_retract=true");
+  const auto ulti = cura("ulti", common +
+                                     "-s machine_gcode_flavor=UltiGCode "
+                                     "-s machine_firmware_retract=true");
   ASSERT_TRUE(marlin && ulti);
   ReadOptions o;
   o.filament_diameter_mm = 2.85;
