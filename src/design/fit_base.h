@@ -28,10 +28,10 @@ struct BaseLimits {
   double max_radius_mm = 0.0;        // from the printer bed: half its smaller side minus a margin
   double max_total_height_mm = 0.0;  // L and U print separately: L's height a r² ≤ this
   double min_radius_mm = 5.0;
+  double margin = 0.9;  // 2a·c_M ≤ margin (eq. 14 with a stability margin; 1 is the threshold)
   // L's height a r² ≥ this: a printable base of several layers. It also keeps the flat,
   // massless base (a → 0), the infimum of eq. 23 when λ_D = 0, out of the answer.
   double min_height_mm = 2.0;
-  double margin = 0.9;  // 2a·c_M ≤ margin (eq. 14 with a stability margin; 1 is the threshold)
 };
 
 struct BaseFit {
