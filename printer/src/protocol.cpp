@@ -93,7 +93,8 @@ void Protocol::restart_numbering(TimeMs now) {
   next_number_ = 0;
   swallow_oks_ = 0;
   rewind_number_ = -1;
-  stale_budget_ = 0;
+  stale_.clear();
+  recovering_ = false;
   resend_counts_.clear();
   restart_pending_ = false;
   // "N0 M110 N0*125": the one form every firmware reads alike; numbering restarts at 1.
@@ -112,8 +113,11 @@ void Protocol::append_numbered(std::string command, std::int64_t job_index) {
 }
 
 bool Protocol::window_allows(std::size_t next_bytes) const {
-  const std::size_t n = in_flight();
-  if (n == 0) return true;
+  // With nothing of ours in flight one line may always go: the firmware consumed the line it
+  // rejected, which made room for it (and progress never waits on stale lines that vanished).
+  if (in_flight() == 0) return true;
+  if (recovering_) return false;
+  const std::size_t n = in_flight() + stale_.size();
   if (state_ == ProtocolState::kHandshake || effective_flow_ != FlowMode::kWindow) return false;
   // M110 renumbers: nothing follows it until it is acknowledged.
   for (std::size_t i = acked_; i < cursor_; ++i) {
@@ -126,8 +130,11 @@ bool Protocol::window_allows(std::size_t next_bytes) const {
                             : std::max(1, config_.command_buffer);
   const long excess = static_cast<long>(n) + 1 - capacity;
   if (excess <= 0) return true;
+  // Stale lines pass through the receive buffer ahead of the new ones: count them all.
   std::size_t bytes = next_bytes;
-  for (long k = 1; k < excess && static_cast<std::size_t>(k) <= n; ++k) {
+  for (std::size_t b : stale_) bytes += b;
+  const std::size_t real = in_flight();
+  for (long k = 1; k < excess && static_cast<std::size_t>(k) <= real; ++k) {
     bytes += history_[cursor_ - static_cast<std::size_t>(k)].framed.size();
   }
   return bytes + 1 <= static_cast<std::size_t>(std::max(1, config_.rx_buffer_bytes));
@@ -342,6 +349,10 @@ void Protocol::ack_through(std::size_t end, TimeMs now) {
   end = std::min(end, cursor_);
   for (std::size_t i = acked_; i < end; ++i) {
     const Sent& s = history_[i];
+    if (rewind_number_ >= 0 && s.number >= rewind_number_) {
+      stale_.clear();
+      recovering_ = false;
+    }
     if (s.job_index >= 0) {
       job_acked_ = std::max(job_acked_, s.job_index + 1);
       Event e{EventKind::kLineAcked, {}, s.number, s.job_index};
@@ -381,24 +392,31 @@ void Protocol::handle_resend(long number, TimeMs now) {
   const auto pos = static_cast<std::size_t>(number - front);
   const bool checksum_error = pending_error_ == static_cast<int>(ErrorKind::kChecksum);
   if (pos >= cursor_ ||
-      (number == rewind_number_ && stale_budget_ > 0 && !checksum_error)) {
+      (number == rewind_number_ && !stale_.empty() && !checksum_error)) {
     // Lines sent ahead before we rewound still reach the firmware and each one repeats the
     // request: act on the first, ignore the echoes, or the resends feed themselves.
-    if (stale_budget_ > 0 && number == rewind_number_) --stale_budget_;
+    if (!stale_.empty() && number == rewind_number_) stale_.pop_front();
     ++counters_.stale_resends_ignored;
     Event e{EventKind::kResend, "stale, ignored", number};
     emit(std::move(e));
     return;
   }
-  const int count = ++resend_counts_[number];
-  if (count > config_.max_resends_per_line) {
+  // Echoes of a request ("Line Number is not Last Line Number+1") repeat it harmlessly: a
+  // resent duplicate is dropped by the firmware. Noise shows as checksum errors: those count
+  // in full, echoes a quarter.
+  const int weight = pending_error_ == static_cast<int>(ErrorKind::kLineNumber) ? 1 : 4;
+  resend_counts_[number] += weight;
+  const int count = resend_counts_[number] / 4;
+  if (resend_counts_[number] > 4 * config_.max_resends_per_line) {
     fail(StatusCode::kProtocol,
          fmt::format("the printer asked for line {} {} times; check the cable, the baud rate "
                      "and electrical noise",
                      number, count));
     return;
   }
-  stale_budget_ = static_cast<int>(cursor_ - pos - 1);
+  stale_.clear();
+  for (std::size_t i = pos + 1; i < cursor_; ++i) stale_.push_back(history_[i].framed.size());
+  recovering_ = true;
   rewind_number_ = number;
   if (pos < acked_) {
     acked_ = pos;
@@ -460,7 +478,8 @@ void Protocol::tick(TimeMs now) {
       ++probes_in_a_row_;
       ++counters_.probes;
       last_progress_ = now;
-      stale_budget_ = 0;  // after this long, no echo of an old request is still on the way
+      stale_.clear();  // after this long, no line from before the rewind is still on the way
+      recovering_ = false;
       if (!config_.asks_resend) {
         // The firmware dropped the line without a word: send it again.
         cursor_ = acked_;
@@ -475,7 +494,10 @@ void Protocol::tick(TimeMs now) {
         ++cursor_;
       } else {
         // Marlin silently drops a repeat of its last line: probe with a new numbered M105,
-        // whose "ok T:" (or resend request) tells where the firmware is.
+        // whose "ok T:" (or resend request) tells where the firmware is. The timeout is far
+        // longer than a round trip, so an earlier M105 still unanswered lost its answer: the
+        // next "ok T:" is this probe's, not theirs.
+        for (std::size_t i = acked_; i < cursor_; ++i) history_[i].probe = false;
         append_numbered("M105", -1);
         Event e{EventKind::kProbe, "M105", history_.back().number};
         emit(std::move(e));

@@ -192,7 +192,13 @@ class Protocol {
   // Resend bookkeeping.
   int swallow_oks_ = 0;         // oks that answer an error, not a command
   long rewind_number_ = -1;     // the line of the last honoured resend request
-  int stale_budget_ = 0;        // in-flight lines that may still echo that request
+  // Lines that were in flight behind the rewound one: still on the wire or in the receive
+  // buffer, they take buffer space and may each echo the request, until the resent line is
+  // acknowledged (they reach the firmware before it). Their framed sizes, oldest first.
+  std::deque<std::size_t> stale_;
+  // After a rewind the window holds back: one line at a time until the resent line is
+  // acknowledged, so that nothing new piles into a receive buffer the firmware is flushing.
+  bool recovering_ = false;
   std::map<long, int> resend_counts_;
   std::deque<std::int64_t> resend_episodes_;  // lines_sent at each honoured request
   bool restart_pending_ = false;  // the job waits for the pipe to drain, then M110
