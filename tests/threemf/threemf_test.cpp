@@ -361,6 +361,29 @@ TEST(ThreeMf, ArchiveWithoutAModelPartIsAParseError) {
   EXPECT_EQ(m.error().code, ErrorCode::kParse);
 }
 
+double signed_volume(const mesh::TriangleMesh& m) {
+  double six_v = 0;
+  for (const mesh::Triangle& t : m.triangles) {
+    six_v += m.vertices[t[0]].dot(m.vertices[t[1]].cross(m.vertices[t[2]]));
+  }
+  return six_v / 6;
+}
+
+TEST(ThreeMf, PrusaSlicerExportIsPlacedByItsBuildTransform) {
+  const std::filesystem::path data = ROLYPOLY_TEST_DATA_DIR;
+  const Result<mesh::TriangleMesh> m = read_3mf(data / "mesh" / "prusaslicer_box.3mf");
+  ASSERT_TRUE(m.ok()) << m.error().describe();
+  EXPECT_EQ(m->triangles.size(), 12u);
+  const mesh::BoundingBox box = mesh::bounding_box(*m);
+  EXPECT_EQ(box.min, Vec3(90, 60, 0));
+  EXPECT_EQ(box.max, Vec3(110, 100, 10));
+  EXPECT_NEAR(signed_volume(*m), 8000, 1e-9);
+  // PrusaSlicer's own OBJ export of the same placed box is the same surface.
+  const Result<mesh::TriangleMesh> obj = mesh::read_mesh(data / "mesh" / "prusaslicer_box.obj");
+  ASSERT_TRUE(obj.ok()) << obj.error().describe();
+  EXPECT_TRUE(test::io::same_soup(*m, *obj, 1e-9));
+}
+
 TEST(ThreeMfZip, EntryAboveTheSizeLimitIsRefused) {
   const std::string bytes = *build_zip({{"big.bin", std::string(5000, 'x')}});
   ZipLimits limits;
