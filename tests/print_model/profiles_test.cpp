@@ -29,7 +29,9 @@ TEST(Profiles, EveryShippedPrintAndPrinterProfileLoads) {
     EXPECT_GT(p->top_thickness_mm(), 0.3) << id;
   }
   for (const std::string& id : list_profiles(kProfiles, "printers")) {
-    if (id == "usb_ids") continue;  // the printer host's board table, loaded by its own test
+    // The printer host's tables (USB IDs, firmware buffers) live beside the machine
+    // profiles; they carry a "schema" instead of a "kind" and have their own tests.
+    if (id == "usb_ids" || id == "firmware") continue;
     Result<PrinterProfile> p = load_printer(kProfiles / "printers" / (id + ".json"));
     ASSERT_TRUE(p) << p.error().describe();
     EXPECT_GT(p->bed_x_mm, 50) << id;
