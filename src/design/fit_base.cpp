@@ -41,6 +41,8 @@
 // tolerance of the best feasible value, so the minimum over everything discarded or left is a
 // proven lower bound on the global optimum: certified_gap = best − that bound. The bounds are
 // computed in round-to-nearest double and widened by 1e-12 relative, far above the rounding.
+// Last, the minimiser is located exactly on its active constraint curve (polish()), which can
+// only lower the value.
 
 namespace rolypoly::design {
 namespace {
@@ -406,6 +408,92 @@ class Search {
     gap_ = std::isfinite(lowest) ? std::max(0.0, best_f_ - lowest) : 0.0;
   }
 
+  // Locates the minimiser precisely along the constraint curve the best point lies on, by
+  // bisection on the sign of φ'(r) (forward differentiation at the curve's points). The branch
+  // and bound pins the value down, but its point is a box centre, quantised to the last box
+  // width; this makes the answer a smooth function of the inputs, so that Phase 1 / Phase 2
+  // alternation settles. The polished point is kept only if it is feasible and no worse.
+  void polish() {
+    if (!found()) return;
+    const Model& m = m_;
+    const double r_best = best_r_, t_best = best_t_;
+    const double h_best = 0.5 * t_best * r_best;
+    Curve curve = Curve::kNone;
+    if (std::abs(evaluate(r_best, t_best, m).q - m.margin) <= 1e-9 * m.margin) {
+      curve = Curve::kMargin;
+    } else if (std::abs(h_best - m.min_height_mm) <= 1e-12 * m.min_height_mm) {
+      curve = Curve::kMinHeight;
+    } else if (std::abs(h_best - m.max_height_mm) <= 1e-12 * m.max_height_mm) {
+      curve = Curve::kMaxHeight;
+    } else {
+      return;
+    }
+    // Where along the curve the other constraints hold: the tallest base at the margin,
+    // h_q(r), grows with r, so each is a half-line in r.
+    auto radius_where_margin_height_reaches = [&](double h) {
+      double lo = r_min_, hi = r_max_;
+      if (max_height_for_margin(lo, m) >= h) return lo;
+      if (max_height_for_margin(hi, m) < h) return std::numeric_limits<double>::infinity();
+      for (int i = 0; i < 200 && hi - lo > 1e-15 * hi; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        (max_height_for_margin(mid, m) >= h ? hi : lo) = mid;
+      }
+      return hi;
+    };
+    double lo = std::max(r_min_, radius_where_margin_height_reaches(m.min_height_mm));
+    double hi = r_max_;
+    if (curve == Curve::kMargin) {
+      hi = std::min(hi, radius_where_margin_height_reaches(m.max_height_mm));
+    } else if (curve == Curve::kMaxHeight) {
+      lo = std::max(lo, radius_where_margin_height_reaches(m.max_height_mm));
+    }
+    const double reach = 1e-3 * (r_max_ - r_min_);
+    lo = std::max(lo, r_best - reach);
+    hi = std::min(hi, r_best + reach);
+    if (!(lo <= hi)) return;
+    auto slope = [&](double r) {
+      using D = Dual<double>;
+      const double t = curve_t(curve, r);
+      const Terms<D> d = evaluate(D(r, 1.0, 0.0), D(t, 0.0, 1.0), m);
+      double g_slope = -t / r;  // t = 2h/r on the height curves
+      if (curve == Curve::kMargin) g_slope = -d.q.dr / d.q.dt;
+      return d.objective.dr + d.objective.dt * g_slope;
+    };
+    double r_star;
+    if (slope(lo) >= 0.0) {
+      r_star = lo;
+    } else if (slope(hi) <= 0.0) {
+      r_star = hi;
+    } else {
+      double a = lo, b = hi;
+      for (int i = 0; i < 200 && b - a > 1e-15 * b; ++i) {
+        const double mid = 0.5 * (a + b);
+        (slope(mid) < 0.0 ? a : b) = mid;
+      }
+      r_star = 0.5 * (a + b);
+    }
+    // Rounding can leave the curve's point a hair outside a constraint: step inside.
+    for (int i = 0; i < 8; ++i) {
+      const double rr = std::clamp(r_star, r_min_, r_max_);
+      double t = curve_t(curve, rr);
+      for (int k = 0; k < 4 && !feasible(rr, t, m); ++k) {
+        t *= curve == Curve::kMinHeight ? 1.0 + 1e-15 : 1.0 - 1e-15;
+      }
+      ++evaluations_;
+      if (feasible(rr, t, m)) {
+        const double f = evaluate(rr, t, m).objective;
+        if (f <= best_f_ + 1e-14 * (1.0 + std::abs(best_f_))) {
+          gap_ = std::max(0.0, gap_ + (f - best_f_));
+          best_f_ = f;
+          best_r_ = rr;
+          best_t_ = t;
+        }
+        return;
+      }
+      r_star += (r_star < r_best ? 1.0 : -1.0) * 1e-14 * r_star;  // inwards, towards r_best
+    }
+  }
+
   bool found() const { return std::isfinite(best_f_); }
   double best_r() const { return best_r_; }
   double best_t() const { return best_t_; }
@@ -489,6 +577,7 @@ Result<BaseFit> fit_base(const UpperPart& upper, double density_g_cm3, const Bas
   constexpr double kTolerance = 1e-10;          // on eq. 23, whose terms are O(1)
   constexpr std::size_t kMaxBoxes = 2'000'000;  // a safety net; the gap says if it was hit
   search.run(t_top, kTolerance, kMaxBoxes);
+  search.polish();
   if (!search.found()) {
     return make_error(ErrorCode::kInfeasible, "no base meets the constraints");
   }

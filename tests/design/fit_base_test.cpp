@@ -109,6 +109,45 @@ TEST(FitBase, NoDenseSampleBeatsTheCertifiedOptimum) {
   }
 }
 
+// The largest a with 2a·c_M ≤ margin at radius r (2a·c_M grows with a), by bisection.
+double margin_a(const Reference& ref, double r) {
+  double lo = 0.0, hi = 10.0;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (2.0 * mid * ref.cm(mid, r) <= ref.limits.margin ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+TEST(FitBase, TheAnswerIsLocatedPreciselyAndMovesSmoothlyWithTheInput) {
+  const Reference ref{
+      {24.66, 30.0, 12.5, 95.0}, {}, {.max_radius_mm = 100.0, .max_total_height_mm = 200.0}};
+  const Result<BaseFit> fit = fit_base(ref.upper, kPla, ref.weights, ref.limits);
+  ASSERT_TRUE(fit.ok());
+  const double r = fit->shape.radius_mm;
+  // Neighbours along the active margin curve are no better: a stationary point, not just
+  // a box centre within the certified value.
+  for (double step : {-1e-3, -1e-5, 1e-5, 1e-3}) {
+    const double r2 = r * (1.0 + step);
+    EXPECT_GE(ref.objective(margin_a(ref, r2), r2), fit->objective - 1e-13) << step;
+  }
+  // Deterministic, and a tiny change of U moves the base a tiny amount (Phase 1 / Phase 2
+  // alternation relies on both).
+  const Result<BaseFit> again = fit_base(ref.upper, kPla, ref.weights, ref.limits);
+  EXPECT_EQ(again->shape.radius_mm, r);
+  EXPECT_EQ(again->shape.a_per_mm, fit->shape.a_per_mm);
+  // Linearly, not in steps of the last box's width.
+  auto radius_change = [&](double relative) {
+    UpperPart nudged = ref.upper;
+    nudged.mass_g *= 1.0 + relative;
+    return fit_base(nudged, kPla, ref.weights, ref.limits)->shape.radius_mm - r;
+  };
+  const double once = radius_change(1e-6), twice = radius_change(2e-6);
+  EXPECT_GT(std::abs(once), 1e-9);
+  EXPECT_LT(std::abs(once), 1e-4);
+  EXPECT_NEAR(twice, 2.0 * once, 0.02 * std::abs(twice));
+}
+
 TEST(FitBase, ReportsTheTermsOfEquation23AtItsAnswer) {
   const Reference ref{
       {24.66, 30.0, 12.5, 95.0}, {}, {.max_radius_mm = 100.0, .max_total_height_mm = 200.0}};
