@@ -1,6 +1,7 @@
 #include "mesh/file_bytes.h"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -8,8 +9,6 @@
 #include <cerrno>
 #include <cstring>
 #include <utility>
-
-#include <fmt/format.h>
 
 namespace rolypoly::mesh {
 namespace {
@@ -39,10 +38,10 @@ Result<std::string> read_file_bytes(const std::filesystem::path& path, std::uint
   Fd fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
   if (fd.get() < 0) {
     const int err = errno;
-    return make_error(ErrorCode::kIo,
-                      fmt::format("cannot open the file ({}); check the path and permissions",
-                                  errno_text(err)),
-                      where);
+    return make_error(
+        ErrorCode::kIo,
+        fmt::format("cannot open the file ({}); check the path and permissions", errno_text(err)),
+        where);
   }
   struct stat st {};
   if (::fstat(fd.get(), &st) != 0) {
@@ -67,8 +66,8 @@ Result<std::string> read_file_bytes(const std::filesystem::path& path, std::uint
     const ssize_t n = ::read(fd.get(), bytes.data() + done, bytes.size() - done);
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) {
-      return make_error(ErrorCode::kIo,
-                        fmt::format("cannot read the file ({})", errno_text(errno)), where);
+      return make_error(ErrorCode::kIo, fmt::format("cannot read the file ({})", errno_text(errno)),
+                        where);
     }
     if (n == 0) break;  // the file shrank while we read it
     done += static_cast<std::size_t>(n);
@@ -106,8 +105,8 @@ Status write_file_atomically(const std::filesystem::path& path, std::string_view
     ::close(fd.release());
     ::unlink(temp.c_str());
     return make_error(ErrorCode::kIo,
-                      fmt::format("cannot {} the file ({}); check free space and permissions",
-                                  what, errno_text(err)),
+                      fmt::format("cannot {} the file ({}); check free space and permissions", what,
+                                  errno_text(err)),
                       where);
   };
   std::size_t done = 0;

@@ -44,8 +44,8 @@ std::string_view sniff_mesh_format(std::string_view bytes) {
     if (!tokens.next(word) || word.front() == '#') continue;
     ++seen;
     if (seen == 1 && word.size() >= 3 && word.substr(word.size() - 3) == "OFF") return "off";
-    if (word == "v" || word == "f" || word == "vn" || word == "vt" || word == "o" ||
-        word == "g" || word == "mtllib" || word == "usemtl" || word == "s") {
+    if (word == "v" || word == "f" || word == "vn" || word == "vt" || word == "o" || word == "g" ||
+        word == "mtllib" || word == "usemtl" || word == "s") {
       return "obj";
     }
     if (seen == 1) break;
@@ -91,8 +91,8 @@ Result<TriangleMesh> read_mesh(const std::filesystem::path& path, const ReadLimi
   if (!bytes) return bytes.error();
   const std::string extension = lower(path.extension().string());
   std::string_view format;
-  if (extension == ".stl" || extension == ".obj" || extension == ".off" ||
-      extension == ".ply" || extension == ".3mf") {
+  if (extension == ".stl" || extension == ".obj" || extension == ".off" || extension == ".ply" ||
+      extension == ".3mf") {
     format = std::string_view(extension).substr(1);
   }
   Result<TriangleMesh> mesh = read_mesh_from_memory(*bytes, format, path.string(), limits);

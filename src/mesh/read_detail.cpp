@@ -1,10 +1,10 @@
 #include "mesh/read_detail.h"
 
-#include <charconv>
-#include <cstring>
-
 #include <fast_float/fast_float.h>
 #include <fmt/format.h>
+
+#include <charconv>
+#include <cstring>
 
 namespace rolypoly::mesh::detail {
 
@@ -72,8 +72,8 @@ bool LineReader::next(std::string_view& line) {
   const char* begin = text_.data() + pos_;
   const std::size_t left = text_.size() - pos_;
   const void* nl = std::memchr(begin, '\n', left);
-  const std::size_t length = nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - begin)
-                                : left;
+  const std::size_t length =
+      nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - begin) : left;
   ++line_number_;
   if (length > max_line_bytes_) {
     too_long_ = true;

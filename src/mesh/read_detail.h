@@ -1,6 +1,6 @@
 #pragma once
-// Private to the mesh readers (mesh/ and threemf/): one parser a format, a bounded line reader, locale-free
-// number parsing and the wording of places in errors.
+// Private to the mesh readers (mesh/ and threemf/): one parser a format, a bounded line reader,
+// locale-free number parsing and the wording of places in errors.
 
 #include <cstdint>
 #include <string>

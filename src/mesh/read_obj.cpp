@@ -2,9 +2,9 @@
 // to the vertices read so far). Polygons are fanned from their first vertex; every other
 // statement (vt, vn, g, o, usemtl, l, ...) is ignored.
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "mesh/read_detail.h"
 

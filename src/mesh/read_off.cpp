@@ -2,9 +2,9 @@
 // "vertices faces edges", one vertex a line (x y z, then ignored colours or normals), one
 // face a line ("n i1 ... in", then an ignored colour). '#' starts a comment.
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "mesh/read_detail.h"
 
@@ -38,10 +38,10 @@ Result<TriangleMesh> parse_off(std::string_view bytes, std::string_view name,
   std::string_view line;
   auto truncated = [&](std::string_view what) {
     if (lines.too_long()) return lines.too_long_error(name);
-    return make_error(ErrorCode::kParse,
-                      fmt::format("the file ends before {}: it is truncated; export it again",
-                                  what),
-                      where_line(name, lines.line_number()));
+    return make_error(
+        ErrorCode::kParse,
+        fmt::format("the file ends before {}: it is truncated; export it again", what),
+        where_line(name, lines.line_number()));
   };
   if (!next_content_line(lines, line)) return truncated("its OFF header");
   Tokens header(line);
@@ -123,8 +123,7 @@ Result<TriangleMesh> parse_off(std::string_view bytes, std::string_view name,
     for (double& c : xyz) {
       std::string_view number;
       if (!tokens.next(number) || !parse_double(number, c)) {
-        return make_error(ErrorCode::kParse,
-                          fmt::format("vertex {} needs three numbers x y z", v),
+        return make_error(ErrorCode::kParse, fmt::format("vertex {} needs three numbers x y z", v),
                           where_line(name, lines.line_number()));
       }
       if (!std::isfinite(c)) {
@@ -158,8 +157,7 @@ Result<TriangleMesh> parse_off(std::string_view bytes, std::string_view name,
       std::uint64_t index = 0;
       if (!tokens.next(number)) {
         return make_error(ErrorCode::kParse,
-                          fmt::format("face {} declares {} vertices but lists {}", f, n, k),
-                          where);
+                          fmt::format("face {} declares {} vertices but lists {}", f, n, k), where);
       }
       if (!parse_uint(number, index) || index >= vertex_count) {
         return make_error(ErrorCode::kParse,

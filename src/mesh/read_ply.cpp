@@ -4,11 +4,11 @@
 // `vertex` element's x y z, faces its `face` element's `vertex_indices` (or
 // `vertex_index`) list; every other property and element is skipped.
 
+#include <fmt/format.h>
+
 #include <bit>
 #include <cmath>
 #include <cstring>
-
-#include <fmt/format.h>
 
 #include "mesh/read_detail.h"
 
@@ -24,9 +24,9 @@ bool parse_ply_type(std::string_view word, PlyType& type) {
     PlyType type;
   };
   static constexpr Named kTypes[] = {
-      {"char", "int8", PlyType::kInt8},       {"uchar", "uint8", PlyType::kUint8},
-      {"short", "int16", PlyType::kInt16},    {"ushort", "uint16", PlyType::kUint16},
-      {"int", "int32", PlyType::kInt32},      {"uint", "uint32", PlyType::kUint32},
+      {"char", "int8", PlyType::kInt8},        {"uchar", "uint8", PlyType::kUint8},
+      {"short", "int16", PlyType::kInt16},     {"ushort", "uint16", PlyType::kUint16},
+      {"int", "int32", PlyType::kInt32},       {"uint", "uint32", PlyType::kUint32},
       {"float", "float32", PlyType::kFloat32}, {"double", "float64", PlyType::kFloat64}};
   for (const Named& n : kTypes) {
     if (word == n.a || word == n.b) {
@@ -40,13 +40,17 @@ bool parse_ply_type(std::string_view word, PlyType& type) {
 std::size_t type_bytes(PlyType type) {
   switch (type) {
     case PlyType::kInt8:
-    case PlyType::kUint8: return 1;
+    case PlyType::kUint8:
+      return 1;
     case PlyType::kInt16:
-    case PlyType::kUint16: return 2;
+    case PlyType::kUint16:
+      return 2;
     case PlyType::kInt32:
     case PlyType::kUint32:
-    case PlyType::kFloat32: return 4;
-    case PlyType::kFloat64: return 8;
+    case PlyType::kFloat32:
+      return 4;
+    case PlyType::kFloat64:
+      return 8;
   }
   return 1;
 }
@@ -162,10 +166,10 @@ Result<PlyHeader> parse_header(std::string_view bytes, std::string_view name,
       property.name = std::string(property_name);
       header.elements.back().properties.push_back(std::move(property));
     } else {
-      return make_error(ErrorCode::kParse,
-                        fmt::format("unknown header line {}; the file is damaged or not PLY",
-                                    quote_token(word)),
-                        where);
+      return make_error(
+          ErrorCode::kParse,
+          fmt::format("unknown header line {}; the file is damaged or not PLY", quote_token(word)),
+          where);
     }
   }
   if (!has_format) {
@@ -271,14 +275,30 @@ class PlyValues {
       for (std::size_t i = 0; i < n / 2; ++i) std::swap(raw[i], raw[n - 1 - i]);
     }
     switch (type) {
-      case PlyType::kInt8: value = static_cast<std::int8_t>(raw[0]); break;
-      case PlyType::kUint8: value = raw[0]; break;
-      case PlyType::kInt16: value = load<std::int16_t>(raw); break;
-      case PlyType::kUint16: value = load<std::uint16_t>(raw); break;
-      case PlyType::kInt32: value = load<std::int32_t>(raw); break;
-      case PlyType::kUint32: value = load<std::uint32_t>(raw); break;
-      case PlyType::kFloat32: value = load<float>(raw); break;
-      case PlyType::kFloat64: value = load<double>(raw); break;
+      case PlyType::kInt8:
+        value = static_cast<std::int8_t>(raw[0]);
+        break;
+      case PlyType::kUint8:
+        value = raw[0];
+        break;
+      case PlyType::kInt16:
+        value = load<std::int16_t>(raw);
+        break;
+      case PlyType::kUint16:
+        value = load<std::uint16_t>(raw);
+        break;
+      case PlyType::kInt32:
+        value = load<std::int32_t>(raw);
+        break;
+      case PlyType::kUint32:
+        value = load<std::uint32_t>(raw);
+        break;
+      case PlyType::kFloat32:
+        value = load<float>(raw);
+        break;
+      case PlyType::kFloat64:
+        value = load<double>(raw);
+        break;
     }
     return true;
   }
@@ -334,8 +354,7 @@ Result<TriangleMesh> parse_ply(std::string_view bytes, std::string_view name,
       xyz[2] = find_property(e, "z");
       for (int i : xyz) {
         if (i < 0 || e.properties[i].is_list) {
-          return make_error(ErrorCode::kParse,
-                            "the vertex element needs properties x, y and z",
+          return make_error(ErrorCode::kParse, "the vertex element needs properties x, y and z",
                             where_line(name, e.header_line));
         }
       }

@@ -3,11 +3,11 @@
 // The two are told apart by content, not by the header: many binary files start with
 // "solid".
 
+#include <fmt/format.h>
+
 #include <bit>
 #include <cmath>
 #include <cstring>
-
-#include <fmt/format.h>
 
 #include "mesh/read_detail.h"
 
@@ -42,8 +42,7 @@ void load_le_floats(const char* p, float* out, int n) {
 }
 
 bool is_text_byte(unsigned char c) {
-  return (c >= 0x20 && c < 0x7f) || c == '\n' || c == '\r' || c == '\t' || c == '\f' ||
-         c == '\v';
+  return (c >= 0x20 && c < 0x7f) || c == '\n' || c == '\r' || c == '\t' || c == '\f' || c == '\v';
 }
 
 Result<TriangleMesh> parse_binary_stl(std::string_view bytes, std::string_view name,

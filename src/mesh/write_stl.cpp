@@ -1,10 +1,10 @@
 #include "mesh/write_stl.h"
 
+#include <fmt/format.h>
+
 #include <bit>
 #include <cmath>
 #include <cstring>
-
-#include <fmt/format.h>
 
 #include "mesh/file_bytes.h"
 

@@ -22,6 +22,7 @@ Status write_stl(const TriangleMesh& mesh, const std::filesystem::path& path,
                  std::string_view header = "rolypoly");
 
 // The bytes write_stl writes, for callers that send them elsewhere.
-Result<std::string> binary_stl_bytes(const TriangleMesh& mesh, std::string_view header = "rolypoly");
+Result<std::string> binary_stl_bytes(const TriangleMesh& mesh,
+                                     std::string_view header = "rolypoly");
 
 }  // namespace rolypoly::mesh

@@ -1,15 +1,15 @@
 #include "threemf/threemf_reader.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <map>
 #include <memory>
+#include <pugixml.hpp>
 #include <unordered_map>
 #include <unordered_set>
-
-#include <fmt/format.h>
-#include <pugixml.hpp>
 
 #include "mesh/file_bytes.h"
 #include "mesh/read_detail.h"
@@ -76,8 +76,8 @@ struct Names {
         component(prefix + "component"),
         build(prefix + "build"),
         item(prefix + "item") {}
-  std::string resources, object, mesh, vertices, vertex, triangles, triangle, components,
-      component, build, item;
+  std::string resources, object, mesh, vertices, vertex, triangles, triangle, components, component,
+      build, item;
 };
 
 // One model part of the package, parsed.
@@ -123,7 +123,7 @@ class Reader {
   ZipReader zip_;
   std::string name_;
   mesh::ReadLimits limits_;
-  std::map<std::string, std::unique_ptr<Part>> parts_;  // by lower-case path
+  std::map<std::string, std::unique_ptr<Part>> parts_;        // by lower-case path
   std::vector<std::pair<const Part*, std::uint64_t>> stack_;  // objects being expanded
   std::uint64_t vertices_ = 0;  // over all build items, against the limits
   std::uint64_t triangles_ = 0;
@@ -177,8 +177,8 @@ Result<Part*> Reader::load_part(std::string_view path, const Part* from, pugi::x
   if (auto it = parts_.find(key); it != parts_.end()) return it->second.get();
   const auto index = zip_.find(clean);
   if (!index) {
-    const std::string message =
-        fmt::format("the model part {} is not in the archive; the file is damaged", quote_token(path));
+    const std::string message = fmt::format(
+        "the model part {} is not in the archive; the file is damaged", quote_token(path));
     if (from) return error_at(ErrorCode::kParse, *from, from_node, message);
     return make_error(ErrorCode::kParse, message, name_);
   }
@@ -190,18 +190,18 @@ Result<Part*> Reader::load_part(std::string_view path, const Part* from, pugi::x
   const pugi::xml_parse_result parsed = part->doc.load_buffer(
       part->text.data(), part->text.size(), pugi::parse_default, pugi::encoding_utf8);
   if (!parsed) {
-    return make_error(ErrorCode::kParse,
-                      fmt::format("the model is not well-formed XML ({}); the file is damaged",
-                                  parsed.description()),
-                      fmt::format("{}: {}: line {}", name_, part->path,
-                                  part->line_of(parsed.offset)));
+    return make_error(
+        ErrorCode::kParse,
+        fmt::format("the model is not well-formed XML ({}); the file is damaged",
+                    parsed.description()),
+        fmt::format("{}: {}: line {}", name_, part->path, part->line_of(parsed.offset)));
   }
   part->model = part->doc.document_element();
   const std::string_view root_name = part->model.name();
   if (local_name(root_name) != "model") {
-    return error_at(ErrorCode::kParse, *part, part->model,
-                    fmt::format("the model part's root element is {}, not 'model'",
-                                quote_token(root_name)));
+    return error_at(
+        ErrorCode::kParse, *part, part->model,
+        fmt::format("the model part's root element is {}, not 'model'", quote_token(root_name)));
   }
   part->names = std::make_unique<Names>(
       std::string(root_name.substr(0, root_name.size() - std::string_view("model").size())));
@@ -222,9 +222,9 @@ Result<Part*> Reader::load_part(std::string_view path, const Part* from, pugi::x
   for (std::string_view prefix; required.next(prefix);) {
     const auto it = namespaces.find(std::string(prefix));
     const std::string uri = it == namespaces.end() ? std::string(prefix) : it->second;
-    const bool ignorable = std::find(std::begin(kIgnorableExtensions),
-                                     std::end(kIgnorableExtensions),
-                                     trim(uri)) != std::end(kIgnorableExtensions);
+    const bool ignorable =
+        std::find(std::begin(kIgnorableExtensions), std::end(kIgnorableExtensions), trim(uri)) !=
+        std::end(kIgnorableExtensions);
     if (!ignorable) {
       return error_at(ErrorCode::kUnsupported, *part, part->model,
                       fmt::format("the model requires the 3MF extension {}, which rolypoly "
@@ -304,11 +304,11 @@ Status Reader::append_mesh(const Part& part, std::uint64_t object_id, pugi::xml_
     for (int axis = 0; axis < 3; ++axis) {
       const std::string_view text = trim(v.attribute(kAxes[axis]).value());
       if (!parse_double(text, xyz[axis]) || !std::isfinite(xyz[axis])) {
-        return error_at(ErrorCode::kParse, part, v,
-                        fmt::format("vertex {} of object {} has {}={}, not a finite number; "
-                                    "repair or export the model again",
-                                    out.vertices.size() - base, object_id, kAxes[axis],
-                                    quote_token(text)));
+        return error_at(
+            ErrorCode::kParse, part, v,
+            fmt::format("vertex {} of object {} has {}={}, not a finite number; "
+                        "repair or export the model again",
+                        out.vertices.size() - base, object_id, kAxes[axis], quote_token(text)));
       }
     }
     if (vertices_ >= limits_.max_vertices) {
@@ -367,9 +367,9 @@ Status Reader::expand(Part& part, std::uint64_t object_id, pugi::xml_node referr
                     fmt::format("components are nested more than {} deep", kMaxComponentDepth));
   }
   if (++expansions_ > kMaxComponentExpansions) {
-    return error_at(ErrorCode::kLimit, part, referrer,
-                    fmt::format("components expand to more than {} object instances",
-                                kMaxComponentExpansions));
+    return error_at(
+        ErrorCode::kLimit, part, referrer,
+        fmt::format("components expand to more than {} object instances", kMaxComponentExpansions));
   }
   for (const auto& [on_stack_part, on_stack_id] : stack_) {
     if (on_stack_part == &part && on_stack_id == object_id) {

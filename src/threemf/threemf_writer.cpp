@@ -1,8 +1,8 @@
 #include "threemf/threemf_writer.h"
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "mesh/file_bytes.h"
 #include "threemf/zip_archive.h"
@@ -31,11 +31,21 @@ std::string xml_escaped(std::string_view text) {
   out.reserve(text.size());
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
       default:
         if (static_cast<unsigned char>(c) >= 0x20 || c == '\t') out += c;
     }
@@ -70,13 +80,13 @@ Result<std::string> model_xml(const std::vector<BuildObject>& objects) {
     for (std::size_t v = 0; v < m.vertices.size(); ++v) {
       const Vec3& p = m.vertices[v];
       if (!p.allFinite()) {
-        return make_error(ErrorCode::kInvalidArgument,
-                          fmt::format("vertex {} of object {} ({}) is not finite", v, i + 1,
-                                      object.name));
+        return make_error(
+            ErrorCode::kInvalidArgument,
+            fmt::format("vertex {} of object {} ({}) is not finite", v, i + 1, object.name));
       }
       // "{}" is the shortest text that reads back as the same double.
-      fmt::format_to(std::back_inserter(out), "     <vertex x=\"{}\" y=\"{}\" z=\"{}\"/>\n",
-                     p.x(), p.y(), p.z());
+      fmt::format_to(std::back_inserter(out), "     <vertex x=\"{}\" y=\"{}\" z=\"{}\"/>\n", p.x(),
+                     p.y(), p.z());
     }
     out.append(std::string_view("    </vertices>\n    <triangles>\n"));
     for (std::size_t t = 0; t < m.triangles.size(); ++t) {

@@ -1,10 +1,9 @@
 #include "threemf/zip_archive.h"
 
+#include <fmt/format.h>
 #include <zip.h>
 
 #include <cstdio>
-
-#include <fmt/format.h>
 
 namespace rolypoly::threemf {
 namespace {
@@ -154,10 +153,9 @@ Result<std::string> ZipReader::read(std::size_t index) {
     if (n < 0) {
       const std::string text = zip_file_strerror(file);
       zip_fclose(file);
-      return make_error(ErrorCode::kParse,
-                        fmt::format("cannot decompress the entry ({}); the archive is damaged",
-                                    text),
-                        where);
+      return make_error(
+          ErrorCode::kParse,
+          fmt::format("cannot decompress the entry ({}); the archive is damaged", text), where);
     }
     if (n == 0) break;
     done += static_cast<std::size_t>(n);
@@ -195,8 +193,7 @@ Result<std::string> build_zip(const std::vector<ZipEntry>& entries) {
     const std::string text = zip_strerror(archive);
     zip_discard(archive);
     zip_source_free(buffer);
-    return make_error(ErrorCode::kIo, fmt::format("cannot build the archive: {} ({})", what,
-                                                  text));
+    return make_error(ErrorCode::kIo, fmt::format("cannot build the archive: {} ({})", what, text));
   };
   for (const ZipEntry& entry : entries) {
     zip_source_t* data = zip_source_buffer(archive, entry.data.data(), entry.data.size(), 0);

@@ -2,6 +2,7 @@
 // Helpers for the mesh and 3MF reader/writer tests: a temporary folder, files, meshes
 // written in each text format, and comparing meshes triangle by triangle.
 
+#include <gtest/gtest.h>
 #include <stdlib.h>
 
 #include <array>
@@ -11,8 +12,6 @@
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "mesh/triangle_mesh.h"
 
@@ -80,8 +79,8 @@ inline ::testing::AssertionResult same_soup(const mesh::TriangleMesh& a,
     for (int c = 0; c < 3; ++c) {
       if ((sa[t][c] - sb[t][c]).norm() > tolerance) {
         return ::testing::AssertionFailure()
-               << "triangle " << t << " corner " << c << ": (" << sa[t][c].transpose()
-               << ") vs (" << sb[t][c].transpose() << ")";
+               << "triangle " << t << " corner " << c << ": (" << sa[t][c].transpose() << ") vs ("
+               << sb[t][c].transpose() << ")";
       }
     }
   }
@@ -118,8 +117,8 @@ inline std::string ascii_stl_text(const mesh::TriangleMesh& m, std::string_view 
     out << "  facet normal 0 0 0\n    outer loop\n";
     for (std::uint32_t i : t) {
       const Vec3& v = m.vertices[i];
-      out << "      vertex " << static_cast<float>(v.x()) << ' ' << static_cast<float>(v.y())
-          << ' ' << static_cast<float>(v.z()) << '\n';
+      out << "      vertex " << static_cast<float>(v.x()) << ' ' << static_cast<float>(v.y()) << ' '
+          << static_cast<float>(v.z()) << '\n';
     }
     out << "    endloop\n  endfacet\n";
   }

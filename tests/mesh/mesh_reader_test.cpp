@@ -1,9 +1,9 @@
 #include "mesh/mesh_reader.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "mesh/io_test_helpers.h"
 #include "mesh/write_stl.h"
@@ -120,7 +120,8 @@ TEST(ReadMesh, TruncatedAndCorruptedFilesGiveErrorsOrValidMeshes) {
                      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
                      "property float y\nproperty float z\nelement face 1\n"
                      "property list uchar int vertex_indices\nend_header\n" +
-                         std::string(36, '\0') + std::string("\x03\0\0\0\0\x01\0\0\0\x02\0\0\0", 13));
+                         std::string(36, '\0') +
+                         std::string("\x03\0\0\0\0\x01\0\0\0\x02\0\0\0", 13));
   std::mt19937 random(12345);
   auto check = [](const Result<TriangleMesh>& read, std::string_view format) {
     if (!read.ok()) {

@@ -60,8 +60,7 @@ TEST(ReadOff, TruncatedFileNamesWhatIsMissing) {
 }
 
 TEST(ReadOff, NanCoordinateIsAnError) {
-  const Result<TriangleMesh> read =
-      read_off("OFF\n3 1 0\n0 0 0\n1 NaN 0\n0 1 0\n3 0 1 2\n");
+  const Result<TriangleMesh> read = read_off("OFF\n3 1 0\n0 0 0\n1 NaN 0\n0 1 0\n3 0 1 2\n");
   ASSERT_FALSE(read.ok());
   EXPECT_EQ(read.error().code, ErrorCode::kParse);
   EXPECT_EQ(read.error().where, "toy.off:4");

@@ -1,9 +1,9 @@
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
 #include <bit>
 #include <cstring>
 #include <limits>
-
-#include <fmt/format.h>
-#include <gtest/gtest.h>
 
 #include "mesh/io_test_helpers.h"
 #include "mesh/mesh_reader.h"
@@ -67,8 +67,8 @@ std::string ply_bytes(const TriangleMesh& m, std::string_view format, bool doubl
   }
   for (const Triangle& t : m.triangles) {
     if (!binary) {
-      out += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " +
-             std::to_string(t[2]) + " 2 0.5 0.25 -7\n";
+      out += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) +
+             " 2 0.5 0.25 -7\n";
       continue;
     }
     put<std::uint8_t>(out, 3, big);
@@ -145,7 +145,8 @@ TEST(ReadPly, LyingVertexCountIsRefusedBeforeAllocating) {
   const std::string text =
       "ply\nformat binary_little_endian 1.0\nelement vertex 19000000\nproperty float x\n"
       "property float y\nproperty float z\nelement face 1\n"
-      "property list uchar int vertex_indices\nend_header\n" + std::string(40, '\0');
+      "property list uchar int vertex_indices\nend_header\n" +
+      std::string(40, '\0');
   const Result<TriangleMesh> read = read_ply(text);
   ASSERT_FALSE(read.ok());
   EXPECT_EQ(read.error().code, ErrorCode::kParse);

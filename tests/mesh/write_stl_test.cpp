@@ -1,8 +1,8 @@
 #include "mesh/write_stl.h"
 
-#include <cstring>
-
 #include <gtest/gtest.h>
+
+#include <cstring>
 
 #include "mesh/io_test_helpers.h"
 #include "mesh/mesh_reader.h"

@@ -1,6 +1,6 @@
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "mesh/io_test_helpers.h"
 #include "mesh/mesh_reader.h"
@@ -29,7 +29,8 @@ constexpr const char* kTetraMesh = R"(<mesh><vertices>
 std::string model(std::string_view resources, std::string_view build,
                   std::string_view attributes = R"(unit="millimeter")") {
   return std::string(R"(<?xml version="1.0" encoding="UTF-8"?>
-<model )") + std::string(attributes) +
+<model )") +
+         std::string(attributes) +
          R"( xmlns="http://schemas.microsoft.com/3dmanufacturing/core/2015/02">
 <resources>
 )" + std::string(resources) +
@@ -111,8 +112,8 @@ class ThreeMfUnits : public ::testing::TestWithParam<UnitCase> {};
 
 TEST_P(ThreeMfUnits, CoordinatesAreConvertedToMillimetres) {
   const std::string attributes = std::string("unit=\"") + GetParam().unit + "\"";
-  const Result<mesh::TriangleMesh> m =
-      read(tetra_package(R"(<item objectid="1" transform="1 0 0 0 1 0 0 0 1 1 2 3"/>)", attributes));
+  const Result<mesh::TriangleMesh> m = read(
+      tetra_package(R"(<item objectid="1" transform="1 0 0 0 1 0 0 0 1 1 2 3"/>)", attributes));
   ASSERT_TRUE(m.ok()) << m.error().describe();
   const double s = GetParam().mm;
   EXPECT_TRUE(test::io::same_soup(
@@ -145,7 +146,8 @@ TEST(ThreeMf, BuildItemTransformIsApplied) {
   ASSERT_TRUE(m.ok()) << m.error().describe();
   Mat3 linear;
   linear << 0, -1, 0, 1, 0, 0, 0, 0, 2;
-  EXPECT_TRUE(test::io::same_soup(*m, transformed(test::io::tetrahedron(), linear, Vec3(10, 20, 30)), 1e-12));
+  EXPECT_TRUE(test::io::same_soup(
+      *m, transformed(test::io::tetrahedron(), linear, Vec3(10, 20, 30)), 1e-12));
 }
 
 TEST(ThreeMf, MirroringTransformReversesTheTriangles) {
@@ -166,8 +168,7 @@ TEST(ThreeMf, ComponentsAreResolvedWithTheirTransforms) {
 <object id="3" name="pair of pairs" type="model"><components>
  <component objectid="2" transform="1 0 0 0 1 0 0 0 1 0 0 50"/>
 </components></object>)";
-  const std::string bytes = package({{"3D/3dmodel.model",
-                                      model(resources, R"(<item objectid="3"
+  const std::string bytes = package({{"3D/3dmodel.model", model(resources, R"(<item objectid="3"
                                         transform="1 0 0 0 1 0 0 0 1 0 7 0"/>)")}});
   const Result<std::vector<BuildObject>> objects = read_3mf_objects(bytes, "toy.3mf");
   ASSERT_TRUE(objects.ok()) << objects.error().describe();
@@ -191,7 +192,8 @@ TEST(ThreeMf, ProductionPathComponentsReadOtherModelParts) {
   const Result<mesh::TriangleMesh> m =
       read(package({{"3D/3dmodel.model", root}, {"3D/Objects/part.model", part}}));
   ASSERT_TRUE(m.ok()) << m.error().describe();
-  EXPECT_TRUE(test::io::same_soup(*m, transformed(test::io::tetrahedron(), Mat3::Identity(), Vec3(0, 0, 1))));
+  EXPECT_TRUE(test::io::same_soup(
+      *m, transformed(test::io::tetrahedron(), Mat3::Identity(), Vec3(0, 0, 1))));
 }
 
 TEST(ThreeMf, ModelPartIsFoundThroughTheRelationships) {
@@ -203,9 +205,9 @@ TEST(ThreeMf, ModelPartIsFoundThroughTheRelationships) {
   const std::string main =
       model(std::string(R"(<object id="1" type="model">)") + kTetraMesh + "</object>",
             R"(<item objectid="1" transform="1 0 0 0 1 0 0 0 1 5 0 0"/>)");
-  const std::string decoy = model(std::string(R"(<object id="1" type="model">)") + kTetraMesh +
-                                      "</object>",
-                                  R"(<item objectid="1"/>)");
+  const std::string decoy =
+      model(std::string(R"(<object id="1" type="model">)") + kTetraMesh + "</object>",
+            R"(<item objectid="1"/>)");
   const Result<mesh::TriangleMesh> m = read(package(
       {{"_rels/.rels", rels}, {"3D/3dmodel.model", decoy}, {"3D/Main.model", main}}, false));
   ASSERT_TRUE(m.ok()) << m.error().describe();
@@ -213,11 +215,11 @@ TEST(ThreeMf, ModelPartIsFoundThroughTheRelationships) {
 }
 
 TEST(ThreeMf, PackageWithoutRelationshipsFallsBackToTheUsualModelPath) {
-  const Result<mesh::TriangleMesh> m = read(package(
-      {{"3D/3dmodel.model",
-        model(std::string(R"(<object id="1" type="model">)") + kTetraMesh + "</object>",
-              R"(<item objectid="1"/>)")}},
-      false));
+  const Result<mesh::TriangleMesh> m =
+      read(package({{"3D/3dmodel.model", model(std::string(R"(<object id="1" type="model">)") +
+                                                   kTetraMesh + "</object>",
+                                               R"(<item objectid="1"/>)")}},
+                   false));
   ASSERT_TRUE(m.ok()) << m.error().describe();
   EXPECT_EQ(m->triangles.size(), 4u);
 }
@@ -235,7 +237,8 @@ TEST(ThreeMf, ComponentCycleIsAnError) {
 }
 
 TEST(ThreeMf, DeepComponentNestingIsALimitError) {
-  std::string resources = std::string(R"(<object id="1" type="model">)") + kTetraMesh + "</object>\n";
+  std::string resources =
+      std::string(R"(<object id="1" type="model">)") + kTetraMesh + "</object>\n";
   for (int id = 2; id <= 40; ++id) {
     resources += "<object id=\"" + std::to_string(id) + "\"><components><component objectid=\"" +
                  std::to_string(id - 1) + "\"/></components></object>\n";
@@ -248,7 +251,8 @@ TEST(ThreeMf, DeepComponentNestingIsALimitError) {
 
 TEST(ThreeMf, InstancingBeyondTheTriangleLimitIsALimitError) {
   // Ten levels of ten instances: 10^10 tetrahedra if expanded.
-  std::string resources = std::string(R"(<object id="1" type="model">)") + kTetraMesh + "</object>\n";
+  std::string resources =
+      std::string(R"(<object id="1" type="model">)") + kTetraMesh + "</object>\n";
   for (int id = 2; id <= 11; ++id) {
     resources += "<object id=\"" + std::to_string(id) + "\"><components>";
     for (int k = 0; k < 10; ++k) {
@@ -307,9 +311,10 @@ TEST(ThreeMf, EmptyBuildIsAnInvalidMesh) {
 }
 
 TEST(ThreeMf, MalformedXmlNamesTheLine) {
-  const Result<mesh::TriangleMesh> m = read(package(
-      {{"3D/3dmodel.model", "<?xml version=\"1.0\"?>\n<model>\n<resources>\n<object id=\"1\">\n"
-                            "<mesh></vertices>\n</model>\n"}}));
+  const Result<mesh::TriangleMesh> m =
+      read(package({{"3D/3dmodel.model",
+                     "<?xml version=\"1.0\"?>\n<model>\n<resources>\n<object id=\"1\">\n"
+                     "<mesh></vertices>\n</model>\n"}}));
   ASSERT_FALSE(m.ok());
   EXPECT_EQ(m.error().code, ErrorCode::kParse);
   EXPECT_EQ(m.error().where, "toy.3mf: 3D/3dmodel.model: line 5");
