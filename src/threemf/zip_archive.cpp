@@ -145,10 +145,16 @@ Result<std::string> ZipReader::read(std::size_t index) {
                                   zip_strerror(archive_.get())),
                       where);
   }
-  // One byte more than declared, to catch an entry longer than its header says.
-  std::string data(static_cast<std::size_t>(stat.size) + 1, '\0');
+  // Memory grows with the bytes that really come out, not with the declared size (a
+  // crafted header may promise a gigabyte); one byte more than declared is asked for, to
+  // catch an entry longer than its header says.
+  constexpr std::size_t kChunk = 1 << 20;
+  const std::size_t wanted = static_cast<std::size_t>(stat.size) + 1;
+  std::string data;
+  data.reserve(std::min<std::size_t>(wanted, 64 * kChunk));
   std::size_t done = 0;
-  while (done < data.size()) {
+  while (done < wanted) {
+    data.resize(std::min(wanted, done + kChunk));
     const zip_int64_t n = zip_fread(file, data.data() + done, data.size() - done);
     if (n < 0) {
       const std::string text = zip_file_strerror(file);
