@@ -37,6 +37,10 @@ std::string zip_error_text(zip_error_t* error) {
   return text;
 }
 
+// The fastest deflate level: a large mesh's XML compresses to about the same size at a
+// few times the speed of the default level.
+constexpr zip_uint32_t kDeflateLevel = 1;
+
 // A fixed timestamp (2020-01-01) for reproducible archives.
 constexpr time_t kFixedTime = 1577836800;
 
@@ -210,7 +214,7 @@ Result<std::string> build_zip(const std::vector<ZipEntry>& entries) {
       return fail("cannot add " + entry.name);
     }
     const auto i = static_cast<zip_uint64_t>(index);
-    if (zip_set_file_compression(archive, i, ZIP_CM_DEFLATE, 0) != 0 ||
+    if (zip_set_file_compression(archive, i, ZIP_CM_DEFLATE, kDeflateLevel) != 0 ||
         zip_file_set_mtime(archive, i, kFixedTime, 0) != 0) {
       return fail("cannot set up " + entry.name);
     }
