@@ -212,6 +212,7 @@ struct Parser {
 
     const std::size_t word_start = i;
     const char c = s[i];
+    if (c == '_') return extended(word_start);  // Klipper's _MACROS
     if (!is_letter(c)) {
       if (static_cast<unsigned char>(c) >= 0x80 || static_cast<unsigned char>(c) < 0x20) {
         return fail("not G-code text (binary or non-ASCII byte)", i);

@@ -179,7 +179,7 @@ void Interpreter::comment(std::string_view c) {
       }
       return;
     case 'L':
-      if (c == "LAYER_CHANGE") {
+      if (c == "LAYER_CHANGE") {  // PrusaSlicer, OrcaSlicer
         ++info_.layer_changes;
       } else if (starts_with(c, "LAYER:")) {
         ++info_.layer_markers;
@@ -194,6 +194,10 @@ void Interpreter::comment(std::string_view c) {
       break;
   }
   if (starts_with(c, "feature ")) return set_feature(trim(c.substr(8)));  // Simplify3D
+  if (c == "CHANGE_LAYER") {                                              // BambuStudio
+    ++info_.layer_changes;
+    return;
+  }
   if (starts_with(c, "printing object ")) return set_object(trim(c.substr(16)));
   if (starts_with(c, "stop printing object")) return set_object({});
   if (starts_with(c, "start printing object, unique label id:")) {  // OrcaSlicer, Bambu
@@ -370,15 +374,13 @@ Status Interpreter::move(const GcodeLine& g) {
   Vec3 target = position_;
   for (int a = 0; a < 3; ++a) {
     const char l = static_cast<char>('X' + a);
-    if (!g.has(l)) continue;
-    if (!g.has_value(l)) return error(fmt::format("G{} {} without a value", g.number, l));
+    if (!g.has_value(l)) continue;  // as Marlin, a letter without a value does not move
     const double v = g.values[static_cast<std::size_t>(l - 'A')] * scale;
     target[a] = axes_relative_ ? position_[a] + v : v + offset_[a];
     if (!finite_coordinate(target[a])) return error(fmt::format("{} out of range", l));
   }
   double de = 0.0;
-  if (g.has('E')) {
-    if (!g.has_value('E')) return error(fmt::format("G{} E without a value", g.number));
+  if (g.has_value('E')) {
     const double v = g.value_or('E', 0.0) * scale;
     de = e_relative() ? v : v - e_;
     e_ = e_relative() ? e_ + v : v;
@@ -401,15 +403,13 @@ Status Interpreter::arc(const GcodeLine& g, bool clockwise) {
   Vec3 target = position_;
   for (int a = 0; a < 3; ++a) {
     const char l = static_cast<char>('X' + a);
-    if (!g.has(l)) continue;
-    if (!g.has_value(l)) return error(fmt::format("G{} {} without a value", g.number, l));
+    if (!g.has_value(l)) continue;  // as Marlin, a letter without a value does not move
     const double v = g.values[static_cast<std::size_t>(l - 'A')] * scale;
     target[a] = axes_relative_ ? position_[a] + v : v + offset_[a];
     if (!finite_coordinate(target[a])) return error(fmt::format("{} out of range", l));
   }
   double de = 0.0;
-  if (g.has('E')) {
-    if (!g.has_value('E')) return error(fmt::format("G{} E without a value", g.number));
+  if (g.has_value('E')) {
     const double v = g.value_or('E', 0.0) * scale;
     de = e_relative() ? v : v - e_;
   }
@@ -478,7 +478,7 @@ Status Interpreter::arc(const GcodeLine& g, bool clockwise) {
     segment(from, to, de / static_cast<double>(n), travel);
     from = to;
   }
-  e_ += de;
+  e_ += de;  // unchanged without E
   ++moves_;
   position_ = target;
   return ok_status();

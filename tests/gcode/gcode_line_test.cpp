@@ -127,6 +127,9 @@ TEST(ParseGcodeLine, ReadsKlipperExtendedCommands) {
   ASSERT_EQ(g.kind, LineKind::kExtended);
   EXPECT_EQ(g.name, "EXCLUDE_OBJECT_START");
   EXPECT_EQ(g.text, "NAME=cube_stl_id_0_copy_0");
+  const GcodeLine m = parse_gcode_line("_PRINT_START BED=60");
+  ASSERT_EQ(m.kind, LineKind::kExtended);
+  EXPECT_EQ(m.name, "_PRINT_START");
 }
 
 TEST(ParseGcodeLine, BlankLinesAreEmpty) {
@@ -165,7 +168,7 @@ TEST(ParseGcodeLine, NeverReadsPastTheGivenText) {
   EXPECT_DOUBLE_EQ(g.value_or('X', 0), 12);
   EXPECT_FALSE(g.has('Y'));
   // Every prefix of tricky lines parses without touching bytes beyond it (ASan checks).
-  for (const std::string line :
+  for (const std::string& line :
        {std::string("N12 G1 X1.5 Y-2 E.5*97 ; comment"), std::string("M862.3 P \"MK3S\""),
         std::string("G2 X10 Y0 I-5 J0 E1 (arc)"), std::string("EXCLUDE_OBJECT_START NAME=a")}) {
     for (std::size_t n = 0; n <= line.size(); ++n) {
@@ -187,7 +190,9 @@ TEST(ParseGcodeLine, SurvivesRandomBytes) {
       EXPECT_LE(g.error_column, s.size() + 1);
     }
     for (unsigned b = 0; b < 26; ++b) {
-      if ((g.numeric >> b) & 1u) EXPECT_LE(std::abs(g.values[b]), 1e12);
+      if ((g.numeric >> b) & 1u) {
+        EXPECT_LE(std::abs(g.values[b]), 1e12);
+      }
     }
   }
 }

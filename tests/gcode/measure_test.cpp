@@ -80,6 +80,13 @@ TEST(GcodeConventions, G92OnAxesDoesNotMoveThePrint) {
   expect_vec(t.volume.centroid(), Vec3(15, 10, 0), 1e-12);
 }
 
+TEST(GcodeConventions, ALetterWithoutValueDoesNotMove) {
+  // As in Marlin: "G1 X" leaves X alone.
+  const ExtrusionReport r = measured(";TYPE:Perimeter\nG1 X10 E1\nG1 X Y5 E2\nG1 E\n");
+  EXPECT_NEAR(r.model_total.volume.zeroth, 2.0, 1e-12);
+  expect_vec(r.model_total.volume.centroid(), Vec3(7.5, 1.25, 0), 1e-12);
+}
+
 TEST(GcodeConventions, G28HomesToZero) {
   const FeatureTotals t = model_of("G1 X50 Y50\nG92 X0\nG28\nG1 X10 E1\n");
   expect_vec(t.volume.centroid(), Vec3(5, 0, 0), 1e-12);
