@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <zip.h>
 
+#include <cassert>
 #include <cstdio>
 
 namespace rolypoly::threemf {
@@ -36,10 +37,6 @@ std::string zip_error_text(zip_error_t* error) {
   zip_error_fini(error);
   return text;
 }
-
-// The fastest deflate level: a large mesh's XML compresses to about the same size at a
-// few times the speed of the default level.
-constexpr zip_uint32_t kDeflateLevel = 1;
 
 // A fixed timestamp (2020-01-01) for reproducible archives.
 constexpr time_t kFixedTime = 1577836800;
@@ -183,7 +180,9 @@ Result<std::string> ZipReader::read(std::size_t index) {
   return data;
 }
 
-Result<std::string> build_zip(const std::vector<ZipEntry>& entries) {
+Result<std::string> build_zip(const std::vector<ZipEntry>& entries, int deflate_level) {
+  assert(deflate_level >= 1 && deflate_level <= 9 && "deflate levels are 1 to 9");
+  const auto level = static_cast<zip_uint32_t>(deflate_level);
   zip_error_t error;
   zip_error_init(&error);
   zip_source_t* buffer = zip_source_buffer_create(nullptr, 0, 0, &error);
@@ -214,7 +213,7 @@ Result<std::string> build_zip(const std::vector<ZipEntry>& entries) {
       return fail("cannot add " + entry.name);
     }
     const auto i = static_cast<zip_uint64_t>(index);
-    if (zip_set_file_compression(archive, i, ZIP_CM_DEFLATE, kDeflateLevel) != 0 ||
+    if (zip_set_file_compression(archive, i, ZIP_CM_DEFLATE, level) != 0 ||
         zip_file_set_mtime(archive, i, kFixedTime, 0) != 0) {
       return fail("cannot set up " + entry.name);
     }

@@ -61,7 +61,9 @@ struct ZipEntry {
 };
 
 // A deflated zip archive of the entries, in this order, with a fixed timestamp so that
-// the same entries give the same bytes.
-Result<std::string> build_zip(const std::vector<ZipEntry>& entries);
+// the same entries give the same bytes. Level 1 (the fastest) compresses a large mesh's
+// XML 12 times faster than the default level 6, into a file about 30% larger.
+// Precondition: 1 <= deflate_level <= 9.
+Result<std::string> build_zip(const std::vector<ZipEntry>& entries, int deflate_level = 1);
 
 }  // namespace rolypoly::threemf

@@ -347,7 +347,7 @@ TEST(ThreeMf, AbsoluteEntryNameIsRefused) {
 
 TEST(ThreeMf, CompressionBombIsRefused) {
   const std::string zeros(20u << 20, '0');  // 20 MiB that deflate to about 20 KiB
-  const Result<mesh::TriangleMesh> m = read(package({{"3D/3dmodel.model", zeros}}));
+  const Result<mesh::TriangleMesh> m = read(*build_zip({{"3D/3dmodel.model", zeros}}, 9));
   ASSERT_FALSE(m.ok());
   EXPECT_EQ(m.error().code, ErrorCode::kLimit);
   EXPECT_EQ(m.error().where, "toy.3mf: 3D/3dmodel.model");
