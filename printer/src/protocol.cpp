@@ -329,10 +329,16 @@ void Protocol::handle_ok(const Reply& reply, TimeMs now) {
     if (reply.buffer_free >= 0) buffer_free_ = reply.buffer_free;
     if (!history_.empty() && reply.number >= history_.front().number) {
       const auto pos = static_cast<std::size_t>(reply.number - history_.front().number);
+      // N is the last line the firmware took, in order: it holds every line up to N, even
+      // ones we rewound over after a stale request. Do not send those again.
+      if (pos < history_.size() && pos + 1 > cursor_) cursor_ = pos + 1;
       if (pos + 1 > acked_) ack_through(std::min(pos + 1, cursor_), now);
     }
     return;
   }
+  // An ok without B (the answer of M105) leaves the last B stale: until the next one, assume
+  // the queue full and let only the receive buffer take lines.
+  if (firmware_.advanced_ok) buffer_free_ = 0;
   if (with_temperatures) {
     for (std::size_t i = acked_; i < cursor_; ++i) {
       if (history_[i].probe) {
