@@ -4,12 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <map>
 #include <memory>
 #include <pugixml.hpp>
 #include <unordered_map>
-#include <unordered_set>
 
 #include "mesh/file_bytes.h"
 #include "mesh/read_detail.h"
