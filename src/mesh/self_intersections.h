@@ -6,7 +6,6 @@
 #include <utility>
 #include <vector>
 
-#include "core/progress.h"
 #include "core/vec.h"
 #include "mesh/triangle_mesh.h"
 
@@ -22,15 +21,16 @@ struct SelfIntersections {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> first_pairs;
 };
 
-// Pairs of triangles that intersect other than where they are adjacent: triangles that
-// share a vertex may only meet there, triangles that share an edge only along it (so two
-// that fold onto each other across their edge, coplanar, intersect). Exact predicates
-// (CGAL's Epick kernel).
 // Where candidate pairs (triangles whose boxes overlap) come from: kAuto uses a uniform
 // grid when the triangles are of similar size and CGAL's box_self_intersection_d sweep
 // otherwise; kSweep always sweeps (tests compare the two).
 enum class CandidateSearch { kAuto, kSweep };
 
+// Pairs of triangles that intersect other than where they are adjacent: triangles that
+// share a vertex may only meet there, triangles that share an edge only along it (so two
+// that fold onto each other across their edge, coplanar, intersect). Exact predicates
+// (CGAL's Epick kernel); vertices whose fan provably cannot intersect itself skip the
+// tests of their adjacent pairs.
 // Precondition: no triangle is degenerate (repeated index or collinear corners).
 SelfIntersections find_self_intersections(const std::vector<Vec3>& vertices,
                                           const std::vector<Triangle>& triangles,
