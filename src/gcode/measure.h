@@ -49,6 +49,8 @@ struct NonDepositing {
 struct ExtrusionReport {
   // object label ("" outside any object, Cura's NONMESH) → the slicer's feature label
   // ("" before the first label) → totals. classify_feature(label) gives the class.
+  // PrusaSlicer 2.5 labels objects only with gcode_label_objects = 1 (off by default);
+  // Cura's ;MESH: names the mesh as given on its command line (the full path).
   std::map<std::string, std::map<std::string, FeatureTotals>> by_object_and_feature;
   ClassTotals by_class;
   FeatureTotals model_total, excluded_total;
