@@ -21,52 +21,60 @@ struct CompensatedSums {
   }
 };
 
+
+// Four doubles in one register (GCC/Clang vector extension): (x, y, z, 0). Built for
+// AVX2 where the processor has it, plain SSE2 otherwise (target_clones picks at load time).
+typedef double V4 __attribute__((vector_size(32)));
+typedef long long I4 __attribute__((vector_size(32)));
+
+__attribute__((always_inline)) inline V4 yzx(V4 v) { return __builtin_shuffle(v, I4{1, 2, 0, 3}); }
+
+// Per tetrahedron (origin, a, b, c) with D = a·(b×c) and s = a+b+c:
+//   ∫dV = D/6,  ∫p dV = D s/24,  ∫p_i p_j dV = D (s_i s_j + Σ_k a_i a_j) / 120.
+// The diagonal (xx, yy, zz) and the off-diagonal (xy, yz, zx) terms are each one vector
+// product with the (y, z, x) rotation. Sums run in blocks of plain doubles folded into
+// Kahan sums, so precision does not degrade with the triangle count.
+__attribute__((target_clones("avx2", "default")))
+CompensatedSums raw_sums(const Vec3* v, const mesh::Triangle* tris, std::size_t n, const Vec3& o) {
+  constexpr std::size_t kBlock = 512;
+  const V4 origin{o.x(), o.y(), o.z(), 0.0};
+  auto load = [&](std::uint32_t i) { return V4{v[i].x(), v[i].y(), v[i].z(), 0.0} - origin; };
+  CompensatedSums total;
+  for (std::size_t begin = 0; begin < n; begin += kBlock) {
+    const std::size_t end = begin + kBlock < n ? begin + kBlock : n;
+    V4 vol{}, first{}, diag{}, off{};
+    for (std::size_t t = begin; t < end; ++t) {
+      const V4 a = load(tris[t][0]), b = load(tris[t][1]), c = load(tris[t][2]);
+      const V4 byzx = yzx(b), cyzx = yzx(c);
+      const V4 bxc = yzx(byzx * yzx(cyzx) - yzx(byzx) * cyzx);  // b × c
+      const V4 ad = a * bxc;
+      const double d = ad[0] + ad[1] + ad[2];
+      const V4 dv = V4{d, d, d, d};
+      const V4 sum = a + b + c;
+      vol += dv;
+      first += dv * sum;
+      diag += dv * (sum * sum + a * a + b * b + c * c);
+      off += dv * (sum * yzx(sum) + a * yzx(a) + b * byzx + c * cyzx);
+    }
+    total.add({vol[0], first[0], first[1], first[2], diag[0], diag[1], diag[2], off[0], off[1], off[2]});
+  }
+  return total;
+}
+
 }  // namespace
 
 Moments solid_moments(const mesh::TriangleMesh& mesh) {
   const mesh::BoundingBox box = mesh::bounding_box(mesh);
   const Vec3 origin = 0.5 * (box.min + box.max);
-  const Vec3* v = mesh.vertices.data();
-
-  // Per tetrahedron (origin, a, b, c) with D = a·(b×c) and s = a+b+c:
-  //   ∫dV = D/6,  ∫p dV = D s/24,  ∫p_i p_j dV = D (s_i s_j + Σ_k a_i a_j) / 120.
-  // Sums run in blocks of plain doubles (fast, vectorisable) folded into Kahan sums.
-  constexpr std::size_t kBlock = 512;
-  CompensatedSums total;
-  const std::size_t n = mesh.triangles.size();
-  for (std::size_t begin = 0; begin < n; begin += kBlock) {
-    const std::size_t end = begin + kBlock < n ? begin + kBlock : n;
-    double d0 = 0, fx = 0, fy = 0, fz = 0, sxx = 0, syy = 0, szz = 0, sxy = 0, sxz = 0, syz = 0;
-    for (std::size_t t = begin; t < end; ++t) {
-      const mesh::Triangle& tri = mesh.triangles[t];
-      const double ax = v[tri[0]].x() - origin.x(), ay = v[tri[0]].y() - origin.y(),
-                   az = v[tri[0]].z() - origin.z();
-      const double bx = v[tri[1]].x() - origin.x(), by = v[tri[1]].y() - origin.y(),
-                   bz = v[tri[1]].z() - origin.z();
-      const double cx = v[tri[2]].x() - origin.x(), cy = v[tri[2]].y() - origin.y(),
-                   cz = v[tri[2]].z() - origin.z();
-      const double d = ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx);
-      const double sx = ax + bx + cx, sy = ay + by + cy, sz = az + bz + cz;
-      d0 += d;
-      fx += d * sx;
-      fy += d * sy;
-      fz += d * sz;
-      sxx += d * (sx * sx + ax * ax + bx * bx + cx * cx);
-      syy += d * (sy * sy + ay * ay + by * by + cy * cy);
-      szz += d * (sz * sz + az * az + bz * bz + cz * cz);
-      sxy += d * (sx * sy + ax * ay + bx * by + cx * cy);
-      sxz += d * (sx * sz + ax * az + bx * bz + cx * cz);
-      syz += d * (sy * sz + ay * az + by * bz + cy * cz);
-    }
-    total.add({d0, fx, fy, fz, sxx, syy, szz, sxy, sxz, syz});
-  }
+  const CompensatedSums total = raw_sums(mesh.vertices.data(), mesh.triangles.data(), mesh.triangles.size(), origin);
+  // Order: volume, first (x, y, z), diagonal (xx, yy, zz), off-diagonal (xy, yz, zx).
   const auto& s = total.sum;
   Moments local;
   local.zeroth = s[0] / 6.0;
   local.first = Vec3(s[1], s[2], s[3]) / 24.0;
-  local.second << s[4], s[7], s[8],  //
-      s[7], s[5], s[9],              //
-      s[8], s[9], s[6];
+  local.second << s[4], s[7], s[9],  //
+      s[7], s[5], s[8],              //
+      s[9], s[8], s[6];
   local.second /= 120.0;
   return local.translated(origin);
 }
