@@ -46,7 +46,7 @@ CompensatedSums raw_sums(const Vec3* v, const mesh::Triangle* tris, std::size_t 
     for (std::size_t t = begin; t < end; ++t) {
       const V4 a = load(tris[t][0]), b = load(tris[t][1]), c = load(tris[t][2]);
       const V4 byzx = yzx(b), cyzx = yzx(c);
-      const V4 bxc = yzx(byzx * yzx(cyzx) - yzx(byzx) * cyzx);  // b × c
+      const V4 bxc = byzx * yzx(cyzx) - yzx(byzx) * cyzx;  // b × c = b.yzx c.zxy − b.zxy c.yzx
       const V4 ad = a * bxc;
       const double d = ad[0] + ad[1] + ad[2];
       const V4 dv = V4{d, d, d, d};
