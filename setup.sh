@@ -10,7 +10,7 @@ packages=(
   libzip-dev libpugixml-dev nlohmann-json3-dev libcli11-dev libfmt-dev libfast-float-dev
   libserialport-dev libusb-1.0-0-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  prusa-slicer cura-engine cura
+  prusa-slicer cura-engine cura chromium
 )
 missing=()
 for p in "${packages[@]}"; do

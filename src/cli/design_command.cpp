@@ -9,6 +9,7 @@
 #include "cli/commands.h"
 #include "cli/exit_codes.h"
 #include "cli/profile_paths.h"
+#include "analysis/toy_analysis.h"
 #include "cli/terminal.h"
 #include "design/design_toy.h"
 #include "design/orientation.h"
@@ -16,6 +17,7 @@
 #include "mesh/mesh_reader.h"
 #include "mesh/validate.h"
 #include "report/design_record.h"
+#include "report/toy_report.h"
 
 namespace rolypoly::cli {
 namespace {
@@ -82,6 +84,28 @@ void print_summary(const design::Design& d, const report::DesignInputs& in, cons
   for (const std::string& note : d.notes) fmt::print("  note          {}\n", note);
   fmt::print("  verdict       {}\n", c.rights_itself() ? "rights itself" : design::to_string(c.balance));
   fmt::print("  files         {}/ (upper.stl, base.stl, toy.3mf, regions/, design.json)\n", folder.string());
+}
+
+// Issue 3: how the printed toy will behave, in numbers with units; the plots are in report.html.
+void print_analysis(const analysis::ToyAnalysis& an, const std::filesystem::path& folder) {
+  const analysis::TiltAnalysis& t = an.tilt;
+  const analysis::Rocking& r = an.rocking;
+  const analysis::ToleranceResult& tol = an.tolerance;
+  fmt::print("  tilt          rests {}; rights itself from up to {:.1f}° (worst azimuth {:.0f}°), barrier {:.2f} mJ\n",
+             t.upright ? "upright" : fmt::format("tilted {:.2f}°", t.rest_tilt_deg), t.min_righting_tilt_deg,
+             t.min_righting_azimuth_deg, t.min_barrier_mj);
+  fmt::print("  contact       leaves the base at {:.1f}° ({} touches, azimuth {:.0f}°)\n", t.min_leaves_base_deg,
+             analysis::to_string(t.min_leaves_base_to), t.min_leaves_base_azimuth_deg);
+  fmt::print("  flat spots    facets {:.3f}° stall {:.2f}°; {:.2f} mm layers: tip flat {:.2f} mm, stall {:.1f}°\n",
+             an.flat.facet_angle_deg, an.flat.facet_stall_deg, an.flat.layer_height_mm, an.flat.layer_flat_radius_mm,
+             an.flat.layer_stall_deg);
+  fmt::print("  rocking       period {:.3f} s (formula {:.3f} s), settles in {}\n", r.period_s, r.formula_period_s,
+             r.settle_time_s >= 0 ? fmt::format("{:.2f} s", r.settle_time_s) : std::string("more than the simulated time"));
+  fmt::print("  tolerance     rights itself in {:.1f} % of {} printed toys, expected lean {:.2f}° (95 %: {:.2f}°){}\n",
+             100 * tol.all.probability, tol.samples, tol.all.mean_lean_deg, tol.all.p95_lean_deg,
+             tol.flagged ? " — FLAGGED" : "");
+  for (const std::string& w : an.warnings) fmt::print("  warning       {}\n", w);
+  fmt::print("  report        {}\n", (folder / "report.html").string());
 }
 
 int run_design(const DesignArgs& a) {
@@ -156,7 +180,9 @@ int run_design(const DesignArgs& a) {
   Result<design::Design> result = design::design_toy(*upper, s, progress);
   term.finish_progress();
   if (!result) return fail(result.error());
-  const design::Design& d = *result;
+  design::Design& d = *result;
+  Result<design::BaseTessellation> tessellation = analysis::refine_base_for_flat_spots(d, s);
+  if (!tessellation) return fail(tessellation.error());
 
   const std::filesystem::path folder =
       a.output.empty() ? std::filesystem::path(std::filesystem::path(a.mesh).stem().string() + "_toy")
@@ -165,10 +191,16 @@ int run_design(const DesignArgs& a) {
     term.error(w.error());
     return kExitOutput;
   }
+  const analysis::ToyAnalysis analysis = analysis::analyse_toy(d, s, *tessellation);
+  if (Status w = report::write_toy_report(d, analysis, in.mesh_file.filename().string(), folder); !w) {
+    term.error(w.error());
+    return kExitOutput;
+  }
   if (a.json) {
     fmt::print("{}\n", report::design_json(d, in, valid.report).dump(2));
   } else {
     print_summary(d, in, valid.report, folder);
+    print_analysis(analysis, folder);
   }
   if (!d.check.rights_itself()) {
     term.error(make_error(ErrorCode::kNotSelfRighting,

@@ -1,0 +1,31 @@
+#pragma once
+// report.html: the design and its analysis (issue 3) as one self-contained page (inline
+// CSS, JS and SVG, no network) with a 3D view of the toy coloured by infill density and its
+// centre of mass, the tilt curves, the rocking, the cross-section and the tolerance result,
+// every number with its unit; the plots are also written beside it as SVG files.
+
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "analysis/toy_analysis.h"
+#include "core/result.h"
+#include "design/design_toy.h"
+
+namespace rolypoly::report {
+
+struct ToyReport {
+  std::string html;
+  std::vector<std::pair<std::string, std::string>> svgs;  // file name, content
+};
+
+// `title`: what the page is about (the mesh file's name).
+ToyReport toy_report(const design::Design& design, const analysis::ToyAnalysis& analysis, const std::string& title);
+
+// Writes report.html and the SVG plots into `folder` (created if missing), each file
+// complete or not at all.
+Status write_toy_report(const design::Design& design, const analysis::ToyAnalysis& analysis,
+                        const std::string& title, const std::filesystem::path& folder);
+
+}  // namespace rolypoly::report
