@@ -4,7 +4,10 @@
 
 #include "mesh/write_stl.h"
 #include "report/atomic_file.h"
-#include "threemf/threemf_writer.h"
+#include "slicer/design_folder.h"
+#include "slicer/cura_project.h"
+#include "slicer/plate.h"
+#include "slicer/prusa_project.h"
 
 namespace rolypoly::report {
 namespace {
@@ -134,23 +137,27 @@ json design_json(const design::Design& d, const DesignInputs& in, const mesh::Va
   return doc;
 }
 
+namespace {
+
+std::vector<slicer::RegionLevel> region_levels(const design::Design& d) {
+  std::vector<slicer::RegionLevel> levels;
+  for (const design::InfillLevel& level : d.levels)
+    levels.push_back({level.nominal_percent, level.fraction, level.infill_volume_mm3, level.region});
+  return levels;
+}
+
+slicer::Plate design_plate(const design::Design& d, const design::DesignSettings& s) {
+  const slicer::Placement placement =
+      slicer::place_on_bed(d.upper_toy, d.base_toy, d.base.height_mm(), s.printer);
+  return slicer::make_plate(d.upper_toy, d.base_toy, region_levels(d), placement, s.print, s.printer);
+}
+
+}  // namespace
+
 std::vector<std::pair<std::string, mesh::TriangleMesh>> print_plate(const design::Design& d,
                                                                     const print_model::PrinterProfile& printer) {
-  const double h = d.base.height_mm();
-  mesh::TriangleMesh upper = d.upper_toy;
-  for (Vec3& p : upper.vertices) p.z() -= h;  // cut face on the bed
-  mesh::TriangleMesh base = d.base_toy;
-  // Flat top on the bed, dome up: a half turn about x keeps the orientation.
-  for (Vec3& p : base.vertices) p = Vec3(p.x(), -p.y(), h - p.z());
-  const mesh::BoundingBox bu = mesh::bounding_box(upper), bb = mesh::bounding_box(base);
-  const double gap = 10.0;
-  const double total = bu.size().x() + gap + bb.size().x();
-  const double x0 = 0.5 * (printer.bed_x_mm - total), yc = 0.5 * printer.bed_y_mm;
-  const Vec3 du(x0 - bu.min.x(), yc - 0.5 * (bu.min.y() + bu.max.y()), -bu.min.z());
-  const Vec3 db(x0 + bu.size().x() + gap - bb.min.x(), yc - 0.5 * (bb.min.y() + bb.max.y()), -bb.min.z());
-  for (Vec3& p : upper.vertices) p += du;
-  for (Vec3& p : base.vertices) p += db;
-  return {{"upper", std::move(upper)}, {"base", std::move(base)}};
+  const slicer::Placement p = slicer::place_on_bed(d.upper_toy, d.base_toy, d.base.height_mm(), printer);
+  return {{"upper", slicer::transformed(d.upper_toy, p.upper)}, {"base", slicer::transformed(d.base_toy, p.base)}};
 }
 
 Status write_design_folder(const design::Design& d, const DesignInputs& in,
@@ -163,14 +170,28 @@ Status write_design_folder(const design::Design& d, const DesignInputs& in,
     return s;
   if (Status s = mesh::write_stl(d.base_toy, folder / files.base_stl, "rolypoly base L, toy frame, mm"); !s)
     return s;
+  std::vector<std::string> region_files;
   for (const design::InfillLevel& level : d.levels) {
     const std::string header = fmt::format("rolypoly infill region {:.1f} %, toy frame, mm", level.nominal_percent);
+    region_files.push_back(files.region_stl(level));
     if (Status s = mesh::write_stl(level.region, folder / files.region_stl(level), header); !s) return s;
   }
-  std::vector<threemf::BuildObject> plate;
-  for (auto& [name, m] : print_plate(d, in.settings.printer)) plate.push_back({name, std::move(m)});
-  if (Status s = threemf::write_3mf(plate, folder / files.plate_3mf); !s) return s;
-  return write_file_atomically(folder / files.design_json, design_json(d, in, v, files).dump(2) + "\n");
+  const slicer::Plate plate = design_plate(d, in.settings);
+  const std::vector<slicer::RegionLevel> levels = region_levels(d);
+  // Each slicer gets its own flavour: neither reads the other's settings.
+  Result<std::string> prusa = slicer::prusa_project_bytes(plate);
+  if (!prusa) return prusa.error();
+  if (Status s = write_file_atomically(folder / files.plate_3mf, *prusa); !s) return s;
+  Result<std::string> cura = slicer::cura_project_bytes(plate);
+  if (!cura) return cura.error();
+  if (Status s = write_file_atomically(folder / files.cura_3mf, *cura); !s) return s;
+  if (Status s = write_file_atomically(folder / files.region_folder / "regions.json",
+                                       slicer::regions_json(plate, levels, region_files).dump(2) + "\n");
+      !s)
+    return s;
+  json doc = design_json(d, in, v, files);
+  doc["plate"] = slicer::plate_json(plate, region_files);
+  return write_file_atomically(folder / files.design_json, doc.dump(2) + "\n");
 }
 
 }  // namespace rolypoly::report

@@ -1,0 +1,117 @@
+#include "slicer/cura_project.h"
+
+#include <iterator>
+
+#include <fmt/format.h>
+
+#include "slicer/slicer_settings.h"
+#include "slicer/xml_text.h"
+#include "threemf/zip_archive.h"
+
+namespace rolypoly::slicer {
+namespace {
+
+using detail::xml_escaped;
+
+struct CuraObject {
+  std::string name;
+  mesh::TriangleMesh mesh;
+  Settings settings;
+};
+
+Status check_mesh(const mesh::TriangleMesh& m, std::string_view name) {
+  if (m.empty())
+    return make_error(ErrorCode::kInvalidArgument, fmt::format("object {} has no triangles", name));
+  for (const Vec3& p : m.vertices)
+    if (!p.allFinite())
+      return make_error(ErrorCode::kInvalidArgument, fmt::format("a vertex of {} is not finite", name));
+  for (const mesh::Triangle& t : m.triangles)
+    for (std::uint32_t i : t)
+      if (i >= m.vertices.size())
+        return make_error(ErrorCode::kInvalidArgument,
+                          fmt::format("a triangle of {} indexes past its vertices", name));
+  return ok_status();
+}
+
+Result<std::vector<CuraObject>> cura_objects(const Plate& plate) {
+  std::vector<CuraObject> objects;
+  for (const PlateObject& o : plate.objects) {
+    Result<Settings> s = cura_mesh_settings(plate.print, o.fill_percent, CuraReader::kCuraApp);
+    if (!s) return s.error();
+    objects.push_back({o.name, o.mesh, std::move(*s)});
+  }
+  for (const PlateObject& o : plate.objects) {
+    const mesh::BoundingBox box = mesh::bounding_box(o.mesh);
+    for (const Modifier& m : o.modifiers) {
+      if (m.mesh.empty()) continue;
+      Result<Settings> s = cura_infill_mesh_settings(plate.print, m.nominal_percent, CuraReader::kCuraApp);
+      if (!s) return s.error();
+      objects.push_back({o.name + " " + m.name, anchored_to_bed(m.mesh, box), std::move(*s)});
+    }
+  }
+  return objects;
+}
+
+}  // namespace
+
+mesh::TriangleMesh anchored_to_bed(const mesh::TriangleMesh& modifier, const mesh::BoundingBox& part_box) {
+  mesh::TriangleMesh out = modifier;
+  const auto n = static_cast<std::uint32_t>(out.vertices.size());
+  const double s = 0.5;
+  const Vec3 o(part_box.min.x(), part_box.min.y() - 2.0 - s, 0.0);
+  out.vertices.push_back(o);
+  out.vertices.push_back(o + Vec3(s, 0, 0));
+  out.vertices.push_back(o + Vec3(0, s, 0));
+  out.vertices.push_back(o + Vec3(0, 0, s));
+  // Outward (counter-clockwise from outside): bottom faces −z.
+  out.triangles.push_back({n, n + 2, n + 1});
+  out.triangles.push_back({n, n + 1, n + 3});
+  out.triangles.push_back({n, n + 3, n + 2});
+  out.triangles.push_back({n + 1, n + 2, n + 3});
+  return out;
+}
+
+Result<std::string> cura_model_xml(const Plate& plate) {
+  if (plate.objects.empty())
+    return make_error(ErrorCode::kInvalidArgument, "a 3MF file needs at least one object");
+  Result<std::vector<CuraObject>> objects = cura_objects(plate);
+  if (!objects) return objects.error();
+  std::string out;
+  auto it = std::back_inserter(out);
+  fmt::format_to(it, R"(<?xml version="1.0" encoding="UTF-8"?>
+<model unit="millimeter" xml:lang="en-US" xmlns="http://schemas.microsoft.com/3dmanufacturing/core/2015/02" xmlns:cura="http://software.ultimaker.com/xml/cura/3mf/2015/10">
+ <metadata name="Application">rolypoly {}</metadata>
+ <metadata name="rolypoly:layer_height_mm">{}</metadata>
+ <resources>
+)",
+                 ROLYPOLY_VERSION, number_text(plate.print.layer_height_mm));
+  for (std::size_t i = 0; i < objects->size(); ++i) {
+    const CuraObject& o = (*objects)[i];
+    if (Status s = check_mesh(o.mesh, o.name); !s) return s.error();
+    fmt::format_to(it, "  <object id=\"{}\" name=\"{}\" type=\"model\">\n   <metadatagroup>\n", i + 1,
+                   xml_escaped(o.name));
+    for (const auto& [key, value] : o.settings)
+      fmt::format_to(it, "    <metadata name=\"cura:{}\" preserve=\"true\" type=\"xs:string\">{}</metadata>\n",
+                     xml_escaped(key), xml_escaped(value));
+    out += "   </metadatagroup>\n   <mesh>\n    <vertices>\n";
+    detail::append_vertices(out, o.mesh);
+    out += "    </vertices>\n    <triangles>\n";
+    detail::append_triangles(out, o.mesh, 0);
+    out += "    </triangles>\n   </mesh>\n  </object>\n";
+  }
+  out += " </resources>\n <build>\n";
+  for (std::size_t i = 0; i < objects->size(); ++i)
+    fmt::format_to(it, "  <item objectid=\"{}\" transform=\"1 0 0 0 1 0 0 0 1 0 0 0\"/>\n", i + 1);
+  out += " </build>\n</model>\n";
+  return out;
+}
+
+Result<std::string> cura_project_bytes(const Plate& plate) {
+  Result<std::string> model = cura_model_xml(plate);
+  if (!model) return model.error();
+  return threemf::build_zip({{"[Content_Types].xml", std::string(detail::kContentTypesXml)},
+                             {"_rels/.rels", std::string(detail::kRelationshipsXml)},
+                             {"3D/3dmodel.model", std::move(*model)}});
+}
+
+}  // namespace rolypoly::slicer

@@ -1,0 +1,81 @@
+#pragma once
+// The build plate a slicer receives: U on its cut face and L on its flat top, side by side
+// on the printer's bed, each with the rigid map from the toy frame to the plate, and U's
+// infill levels as modifier volumes in plate coordinates. Both 3MF flavours and the
+// command-line slicing jobs are made from this one plate, so they cannot disagree.
+
+#include <string>
+#include <vector>
+
+#include "core/result.h"
+#include "core/vec.h"
+#include "mesh/triangle_mesh.h"
+#include "print_model/profiles.h"
+
+namespace rolypoly::slicer {
+
+// p_plate = rotation · p_toy + translation (rotation proper: determinant +1).
+struct RigidTransform {
+  Mat3 rotation = Mat3::Identity();
+  Vec3 translation = Vec3::Zero();
+
+  Vec3 apply(const Vec3& p) const { return rotation * p + translation; }
+  Vec3 apply_inverse(const Vec3& p) const { return rotation.transpose() * (p - translation); }
+};
+
+mesh::TriangleMesh transformed(const mesh::TriangleMesh& m, const RigidTransform& t);
+
+// Where the two parts go: U with its cut face (toy z = base height) on the bed, L turned
+// a half turn about x (flat top on the bed, dome up: no supports), side by side with a
+// gap, the pair centred on the bed.
+struct Placement {
+  RigidTransform upper, base;
+};
+Placement place_on_bed(const mesh::TriangleMesh& upper_toy, const mesh::TriangleMesh& base_toy,
+                       double base_height_mm, const print_model::PrinterProfile& printer,
+                       double gap_mm = 10.0);
+
+// One density level of U, toy frame.
+struct RegionLevel {
+  double nominal_percent = 0.0;    // slicer setting
+  double fraction = 0.0;           // real volume fraction the design assumed
+  double infill_volume_mm3 = 0.0;  // sparse-infill volume of U in the region
+  mesh::TriangleMesh region;       // closed, toy frame
+};
+
+struct Modifier {
+  std::string name;
+  double nominal_percent = 0.0;
+  std::size_t level = 0;    // index into the levels it was made from
+  mesh::TriangleMesh mesh;  // plate coordinates
+};
+
+struct PlateObject {
+  std::string name;
+  mesh::TriangleMesh mesh;       // plate coordinates
+  RigidTransform toy_to_plate;
+  double fill_percent = 0.0;     // the object's own infill density
+  int level = -1;                // the level that density comes from, -1 for none
+  std::vector<Modifier> modifiers;
+};
+
+struct Plate {
+  std::vector<PlateObject> objects;  // "upper" then "base"
+  print_model::PrintProfile print;
+  print_model::PrinterProfile printer;
+};
+
+// U's own density is the level with the most sparse-infill volume (the lowest of equals);
+// every other level becomes a modifier. L is solid (100 %), without modifiers.
+// Preconditions: the meshes are closed and non-empty; levels may be empty (U then gets
+// `default_percent`).
+Plate make_plate(const mesh::TriangleMesh& upper_toy, const mesh::TriangleMesh& base_toy,
+                 const std::vector<RegionLevel>& levels, const Placement& placement,
+                 const print_model::PrintProfile& print,
+                 const print_model::PrinterProfile& printer, double default_percent = 20.0);
+
+// kInfeasible, saying which part and by how much, when a part leaves the bed or is taller
+// than the printer allows.
+Status check_fits_bed(const Plate& plate);
+
+}  // namespace rolypoly::slicer

@@ -1,0 +1,132 @@
+#include "slicer/prusa_project.h"
+
+#include <iterator>
+
+#include <fmt/format.h>
+
+#include "slicer/slicer_settings.h"
+#include "slicer/xml_text.h"
+#include "threemf/zip_archive.h"
+
+namespace rolypoly::slicer {
+namespace {
+
+using detail::xml_escaped;
+
+// One volume of an object: its mesh and its place in the object's triangle list.
+struct VolumeRef {
+  const mesh::TriangleMesh* mesh;
+  std::string name;
+  bool modifier;
+  double fill_percent;
+};
+
+std::vector<VolumeRef> volumes_of(const PlateObject& o) {
+  std::vector<VolumeRef> v{{&o.mesh, o.name, false, o.fill_percent}};
+  for (const Modifier& m : o.modifiers)
+    if (!m.mesh.empty()) v.push_back({&m.mesh, m.name, true, m.nominal_percent});
+  return v;
+}
+
+Status check_object(const PlateObject& o, std::size_t index) {
+  if (o.mesh.empty())
+    return make_error(ErrorCode::kInvalidArgument,
+                      fmt::format("object {} ({}) has no triangles", index + 1, o.name));
+  for (const VolumeRef& v : volumes_of(o)) {
+    for (const Vec3& p : v.mesh->vertices)
+      if (!p.allFinite())
+        return make_error(ErrorCode::kInvalidArgument,
+                          fmt::format("a vertex of {} in object {} is not finite", v.name, o.name));
+    for (const mesh::Triangle& t : v.mesh->triangles)
+      for (std::uint32_t i : t)
+        if (i >= v.mesh->vertices.size())
+          return make_error(ErrorCode::kInvalidArgument,
+                            fmt::format("a triangle of {} in object {} indexes past its vertices",
+                                        v.name, o.name));
+  }
+  return ok_status();
+}
+
+}  // namespace
+
+Result<std::string> prusa_model_xml(const Plate& plate) {
+  if (plate.objects.empty())
+    return make_error(ErrorCode::kInvalidArgument, "a 3MF file needs at least one object");
+  std::string out;
+  auto it = std::back_inserter(out);
+  fmt::format_to(it, R"(<?xml version="1.0" encoding="UTF-8"?>
+<model unit="millimeter" xml:lang="en-US" xmlns="http://schemas.microsoft.com/3dmanufacturing/core/2015/02" xmlns:slic3rpe="http://schemas.slic3r.org/3mf/2017/06">
+ <metadata name="slic3rpe:Version3mf">1</metadata>
+ <metadata name="Application">rolypoly {}</metadata>
+ <resources>
+)",
+                 ROLYPOLY_VERSION);
+  for (std::size_t i = 0; i < plate.objects.size(); ++i) {
+    const PlateObject& o = plate.objects[i];
+    if (Status s = check_object(o, i); !s) return s.error();
+    fmt::format_to(it, "  <object id=\"{}\" name=\"{}\" type=\"model\">\n   <mesh>\n    <vertices>\n",
+                   i + 1, xml_escaped(o.name));
+    const std::vector<VolumeRef> volumes = volumes_of(o);
+    for (const VolumeRef& v : volumes) detail::append_vertices(out, *v.mesh);
+    out += "    </vertices>\n    <triangles>\n";
+    std::size_t first_vertex = 0;
+    for (const VolumeRef& v : volumes) {
+      detail::append_triangles(out, *v.mesh, first_vertex);
+      first_vertex += v.mesh->vertices.size();
+    }
+    out += "    </triangles>\n   </mesh>\n  </object>\n";
+  }
+  out += " </resources>\n <build>\n";
+  for (std::size_t i = 0; i < plate.objects.size(); ++i)
+    fmt::format_to(it, "  <item objectid=\"{}\" transform=\"1 0 0 0 1 0 0 0 1 0 0 0\" printable=\"1\"/>\n",
+                   i + 1);
+  out += " </build>\n</model>\n";
+  return out;
+}
+
+Result<std::string> prusa_config_xml(const Plate& plate) {
+  std::string out = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<config>\n";
+  auto it = std::back_inserter(out);
+  auto metadata = [&](std::string_view type, std::string_view key, std::string_view value,
+                      std::string_view indent) {
+    fmt::format_to(it, "{}<metadata type=\"{}\" key=\"{}\" value=\"{}\"/>\n", indent, type,
+                   xml_escaped(key), xml_escaped(value));
+  };
+  for (std::size_t i = 0; i < plate.objects.size(); ++i) {
+    const PlateObject& o = plate.objects[i];
+    Result<Settings> settings = prusa_object_settings(plate.print, o.fill_percent);
+    if (!settings) return settings.error();
+    fmt::format_to(it, " <object id=\"{}\" instances_count=\"1\">\n", i + 1);
+    metadata("object", "name", o.name, "  ");
+    for (const auto& [key, value] : *settings) metadata("object", key, value, "  ");
+    std::size_t first = 0;
+    for (const VolumeRef& v : volumes_of(o)) {
+      const std::size_t last = first + v.mesh->triangles.size() - 1;  // inclusive
+      fmt::format_to(it, "  <volume firstid=\"{}\" lastid=\"{}\">\n", first, last);
+      metadata("volume", "name", v.name, "   ");
+      // Exactly this string: any other silently turns the modifier into a printed part.
+      metadata("volume", "volume_type", v.modifier ? "ParameterModifier" : "ModelPart", "   ");
+      if (v.modifier)
+        for (const auto& [key, value] : prusa_modifier_settings(v.fill_percent))
+          metadata("volume", key, value, "   ");
+      out += "  </volume>\n";
+      first = last + 1;
+    }
+    out += " </object>\n";
+  }
+  out += "</config>\n";
+  return out;
+}
+
+Result<std::string> prusa_project_bytes(const Plate& plate) {
+  Result<std::string> model = prusa_model_xml(plate);
+  if (!model) return model.error();
+  Result<std::string> config = prusa_config_xml(plate);
+  if (!config) return config.error();
+  return threemf::build_zip({{"[Content_Types].xml", std::string(detail::kContentTypesXml)},
+                             {"_rels/.rels", std::string(detail::kRelationshipsXml)},
+                             {"3D/3dmodel.model", std::move(*model)},
+                             {"Metadata/Slic3r_PE_model.config", std::move(*config)}});
+}
+
+}  // namespace rolypoly::slicer

@@ -1,0 +1,51 @@
+#pragma once
+// Helpers shared by the slicer tests: unpacking our 3MF files, running programs, and
+// measuring G-code per region.
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <pugixml.hpp>
+
+#include "threemf/zip_archive.h"
+
+namespace rolypoly::slicer::test_support {
+
+inline bool have_program(const std::string& name) {
+  return std::system(("command -v " + name + " >/dev/null 2>&1").c_str()) == 0;
+}
+
+inline std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+inline void write_text(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary);
+  out << text;
+}
+
+// An entry of a zip archive in memory; "" when absent.
+inline std::string zip_entry(const std::string& zip_bytes, const std::string& name) {
+  auto reader = threemf::ZipReader::open(zip_bytes, "test.3mf");
+  if (!reader) return {};
+  auto index = reader->find(name);
+  if (!index) return {};
+  auto data = reader->read(*index);
+  return data ? *data : std::string();
+}
+
+inline int run_shell(const std::string& command) {
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace rolypoly::slicer::test_support
