@@ -19,7 +19,8 @@ TerminalOptions detect_terminal(bool quiet) {
   return options;
 }
 
-void Terminal::error(const Error& error, std::string_view hint) const {
+void Terminal::error(const Error& error, std::string_view hint) {
+  end_bar_line();
   if (options_.color) {
     fmt::print(stderr, "\033[1;31merror:\033[0m {}\n", error.describe());
   } else {
@@ -28,7 +29,8 @@ void Terminal::error(const Error& error, std::string_view hint) const {
   if (!hint.empty()) fmt::print(stderr, "  hint: {}\n", hint);
 }
 
-void Terminal::warning(std::string_view message) const {
+void Terminal::warning(std::string_view message) {
+  end_bar_line();
   if (options_.color) {
     fmt::print(stderr, "\033[1;33mwarning:\033[0m {}\n", message);
   } else {
@@ -36,8 +38,9 @@ void Terminal::warning(std::string_view message) const {
   }
 }
 
-void Terminal::info(std::string_view message) const {
+void Terminal::info(std::string_view message) {
   if (options_.quiet) return;
+  end_bar_line();
   fmt::print(stderr, "{}\n", message);
 }
 
@@ -60,6 +63,11 @@ ProgressFn Terminal::progress() {
     std::fflush(stderr);
     bar_drawn_ = true;
   };
+}
+
+void Terminal::end_bar_line() {
+  if (bar_drawn_) fmt::print(stderr, "\n");
+  bar_drawn_ = false;
 }
 
 void Terminal::finish_progress() {

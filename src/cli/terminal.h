@@ -23,9 +23,10 @@ class Terminal {
  public:
   explicit Terminal(TerminalOptions options) : options_(options) {}
 
-  void error(const Error& error, std::string_view hint = {}) const;
-  void warning(std::string_view message) const;
-  void info(std::string_view message) const;  // suppressed by --quiet
+  // Each ends a progress bar's line first, so that messages never run into a bar.
+  void error(const Error& error, std::string_view hint = {});
+  void warning(std::string_view message);
+  void info(std::string_view message);  // suppressed by --quiet
 
   // A progress callback that draws a bar for stages that run longer than a second.
   ProgressFn progress();
@@ -34,6 +35,8 @@ class Terminal {
   const TerminalOptions& options() const { return options_; }
 
  private:
+  void end_bar_line();
+
   TerminalOptions options_;
   std::string stage_;
   std::chrono::steady_clock::time_point stage_start_{};
