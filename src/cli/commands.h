@@ -15,5 +15,7 @@ void add_gcode_stats_command(CLI::App& app, CommandContext& context);
 void add_printers_command(CLI::App& app, CommandContext& context);
 void add_print_command(CLI::App& app, CommandContext& context);
 void add_slice_command(CLI::App& app, CommandContext& context);
+void add_verify_command(CLI::App& app, CommandContext& context);
+void add_calibrate_command(CLI::App& app, CommandContext& context);
 
 }  // namespace rolypoly::cli

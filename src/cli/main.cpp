@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   add_printers_command(app, context);
   add_print_command(app, context);
   add_slice_command(app, context);
+  add_verify_command(app, context);
+  add_calibrate_command(app, context);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,95 @@
+#pragma once
+// What a sliced toy really is (issue 7, item 4): the material its G-code deposits, per
+// printed object, registered back to the design's toy frame (z up, floor 0, base vertex at
+// the origin), the sparse infill deposited in each design region against the design's
+// prediction, and the balance verdict of the toy assembled from what will be printed.
+//
+// Registration uses design.json's plate entry (each object's toy → plate map) when it has
+// one; otherwise it matches the measured bounds of each printed object to the design's
+// part bounds: U is printed cut face down (toy z − base height), L flipped (x, −y, h − z).
+//
+// Only sparse infill is compared per region: the design predicts fraction × infill volume
+// of each region, and does not share the shell (walls, skins) out among regions. A 100 %
+// region counts solid infill as well (slicers print 100 % as solid infill, and then its
+// share of the top and bottom skins is in it too).
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/progress.h"
+#include "core/result.h"
+#include "core/vec.h"
+#include "design/toy_check.h"
+#include "gcode/measure.h"
+#include "mass/mass_properties.h"
+
+namespace rolypoly::verify {
+
+struct RigidMap {  // p_plate = rotation · p_toy + translation_mm
+  Mat3 rotation = Mat3::Identity();
+  Vec3 translation_mm = Vec3::Zero();
+};
+
+struct DesignRegion {
+  double nominal_percent = 0.0;
+  double fraction = 0.0;           // real volume fraction the design assumed
+  double infill_volume_mm3 = 0.0;  // sparse-infill volume of U in the region
+  std::vector<int> cells;          // grid cells, i + nx·(j + ny·k)
+};
+
+// The part of design.json that verification needs.
+struct DesignRecord {
+  double density_g_cm3 = 0.0;
+  design::BaseShape base;
+  double footprint_radius_mm = 0.0;
+  double upper_mass_g = 0.0, base_mass_g = 0.0;
+  Vec3 upper_com_mm = Vec3::Zero(), base_com_mm = Vec3::Zero(), toy_com_mm = Vec3::Zero();
+  Vec3 grid_origin_mm = Vec3::Zero();
+  double cell_mm = 0.0;
+  int nx = 0, ny = 0, nz = 0;
+  std::vector<DesignRegion> regions;
+  bool has_plate = false;  // toy → plate maps read from the file
+  RigidMap upper_to_plate, base_to_plate;
+  // Part bounds in the toy frame, for registration without a plate entry (U's are
+  // optional: when absent, U's extent is not checked).
+  Vec3 upper_min_mm = Vec3::Zero(), upper_max_mm = Vec3::Zero();
+  bool has_upper_bounds = false;
+};
+
+// Errors: kParse with `name` when the JSON is malformed or misses a needed field.
+Result<DesignRecord> parse_design_record(std::string_view json_text, std::string_view name);
+
+struct RegionCheck {
+  double nominal_percent = 0.0;
+  double predicted_mm3 = 0.0;  // fraction × infill volume
+  double deposited_mm3 = 0.0;  // sparse infill the G-code puts in the region's cells
+  double ratio() const { return predicted_mm3 > 0 ? deposited_mm3 / predicted_mm3 : 0.0; }
+};
+
+struct PartMeasure {
+  gcode::FeatureTotals model;     // toy frame
+  mass::MassProperties mass;      // g, mm, g·mm² about its centre of mass
+  gcode::ClassTotals by_class;    // plate frame
+};
+
+struct VerifyReport {
+  gcode::ExtrusionReport extrusion;  // the whole file, plate frame
+  std::string registration;         // "design.json plate transform" or "bounds matching"
+  PartMeasure upper, base;
+  gcode::FeatureTotals unassigned;   // model material in neither part
+  std::vector<RegionCheck> regions;
+  double upper_sparse_outside_regions_mm3 = 0.0;  // U's sparse infill in no design cell
+  design::ToyCheck check;                         // from the printed moments
+  std::vector<std::string> notes;
+};
+
+// Measures `gcode_path` against the design. `options.region_of` is replaced.
+// Errors: those of gcode::measure_gcode, kInvalidArgument when the print cannot be
+// registered (not two objects, or they do not match the design's parts).
+Result<VerifyReport> verify_print(const std::filesystem::path& gcode_path,
+                                  const DesignRecord& design, gcode::ReadOptions options,
+                                  const ProgressFn& progress = {});
+
+}  // namespace rolypoly::verify
