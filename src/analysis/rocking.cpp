@@ -123,6 +123,8 @@ Rocking simulate_rocking(const ToyModel& model, const ConvexHull& hull, const Ro
   const long every = std::max(1L, std::lround(s.sample_s / s.step_s));
   std::vector<double> crossings;
   double last_outside = 0.0;
+  std::vector<double> peaks;  // largest |θ − rest| of each half swing
+  double peak = 0.0;
   const double band = s.settle_band_deg * kDeg;
   out.time_s.push_back(0.0);
   out.tilt_deg.push_back(th / kDeg);
@@ -142,6 +144,11 @@ Rocking simulate_rocking(const ToyModel& model, const ConvexHull& hull, const Ro
     if (prev < rest && th >= rest && std::abs(th - prev) < 1.0)
       crossings.push_back(t - h * (th - rest) / (th - prev));
     if (std::abs(th - rest) > band) last_outside = t;
+    if ((prev - rest) * (th - rest) < 0) {
+      peaks.push_back(peak);
+      peak = 0.0;
+    }
+    peak = std::max(peak, std::abs(th - rest));
     out.max_tilt_deg = std::max(out.max_tilt_deg, std::abs(th) / kDeg);
     if (i % every == 0) {
       out.time_s.push_back(t);
@@ -154,6 +161,15 @@ Rocking simulate_rocking(const ToyModel& model, const ConvexHull& hull, const Ro
   // The period from the first few swings (amplitude and so period drift as it decays).
   const std::size_t use = std::min<std::size_t>(crossings.size(), 6);
   if (use >= 2) out.period_s = (crossings[use - 1] - crossings[0]) / static_cast<double>(use - 1);
+  // Still swinging at the end: extrapolate the decay of the half swings' amplitudes.
+  if (out.settle_time_s < 0 && !out.fell_over && peaks.size() >= 5 && out.period_s > 0) {
+    const double first = peaks[1], last = peaks.back();
+    const double per_half = std::log(first / last) / static_cast<double>(peaks.size() - 2);
+    if (per_half > 1e-6 && last > band) {
+      out.settle_time_s = t + std::log(last / band) / per_half * 0.5 * out.period_s;
+      out.settle_extrapolated = true;
+    }
+  }
   return out;
 }
 

@@ -40,7 +40,8 @@ struct Rocking {
   double period_s = 0.0;             // measured: mean spacing of the first upward crossings
   double linear_period_s = 0.0;      // 2π √(J(θ_r) / (m g h″(θ_r))) of the profile
   double formula_period_s = 0.0;     // 2π √((I_c + m c_M²) / (m g (R − c_M))), 0 if R ≤ c_M
-  double settle_time_s = -1.0;       // −1: not settled within the duration
+  double settle_time_s = -1.0;       // −1: not settled (nor extrapolated)
+  bool settle_extrapolated = false;  // past the duration: from the swings' decay rate
   double max_tilt_deg = 0.0;
   double final_tilt_deg = 0.0;
   bool fell_over = false;            // ended more than 10° from where it started

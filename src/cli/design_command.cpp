@@ -100,7 +100,9 @@ void print_analysis(const analysis::ToyAnalysis& an, const std::filesystem::path
              an.flat.facet_angle_deg, an.flat.facet_stall_deg, an.flat.layer_height_mm, an.flat.layer_flat_radius_mm,
              an.flat.layer_stall_deg);
   fmt::print("  rocking       period {:.3f} s (formula {:.3f} s), settles in {}\n", r.period_s, r.formula_period_s,
-             r.settle_time_s >= 0 ? fmt::format("{:.2f} s", r.settle_time_s) : std::string("more than the simulated time"));
+             r.settle_time_s < 0           ? std::string("more than the simulated time")
+             : r.settle_extrapolated ? fmt::format("about {:.1f} s (extrapolated)", r.settle_time_s)
+                                     : fmt::format("{:.2f} s", r.settle_time_s));
   fmt::print("  tolerance     rights itself in {:.1f} % of {} printed toys, expected lean {:.2f}° (95 %: {:.2f}°){}\n",
              100 * tol.all.probability, tol.samples, tol.all.mean_lean_deg, tol.all.p95_lean_deg,
              tol.flagged ? " — FLAGGED" : "");

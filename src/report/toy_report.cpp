@@ -188,7 +188,7 @@ std::string rocking_svg(const ToyAnalysis& a) {
   const analysis::Rocking& r = a.rocking;
   Series s{"tilt", "#1f77b4", r.time_s, r.tilt_deg};
   std::vector<Series> series{s};
-  if (r.settle_time_s > 0)
+  if (r.settle_time_s > 0 && !r.settle_extrapolated)
     series.push_back({fmt::format("settled at {:.2f} s", r.settle_time_s), "#2ca02c",
                       {r.settle_time_s, r.settle_time_s}, {-r.max_tilt_deg, r.max_tilt_deg}, true});
   return line_plot(fmt::format("Rocking from a push (planar, azimuth {:.0f}°): period {:.3f} s", r.azimuth_deg,
@@ -463,8 +463,10 @@ ToyReport toy_report(const design::Design& d, const ToyAnalysis& a, const std::s
       {"period, 2π √((I_c + m c_M²) / (m g (R − c_M)))",
        r.formula_period_s > 0 ? fmt::format("{:.4f} s (I_c = {:.0f} g·mm²)", r.formula_period_s, r.inertia_g_mm2)
                               : std::string("none: c_M ≥ R")},
-      {"settle time (within ±0.5°)", r.settle_time_s >= 0 ? fmt::format("{:.2f} s", r.settle_time_s)
-                                                          : std::string("not within the simulated time")},
+      {"settle time (within ±0.5°)",
+       r.settle_time_s < 0      ? std::string("not within the simulated time")
+       : r.settle_extrapolated ? fmt::format("about {:.1f} s (extrapolated from the decay of the swings)", r.settle_time_s)
+                               : fmt::format("{:.2f} s", r.settle_time_s)},
       {"final tilt", fmt::format("{:.2f}°{}", r.final_tilt_deg, r.fell_over ? " (fell over)" : "")},
   };
   std::vector<Row> tolr = {
