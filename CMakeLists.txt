@@ -17,6 +17,7 @@ option(ROLYPOLY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(ROLYPOLY_WERROR "Treat warnings as errors" OFF)
 option(ROLYPOLY_BUILD_TESTS "Build the test suite" ON)
 option(ROLYPOLY_BUILD_BENCH "Build the benchmarks" ON)
+option(ROLYPOLY_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; instruments the libraries)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)

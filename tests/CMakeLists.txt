@@ -18,6 +18,10 @@ add_dependencies(rolypoly_tests rolypoly)
 # one at a time per test (ctest -j still parallelises across tests).
 gtest_discover_tests(rolypoly_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
+if(ROLYPOLY_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
 if(ROLYPOLY_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)

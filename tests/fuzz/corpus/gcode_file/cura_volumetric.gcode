@@ -1,0 +1,21 @@
+;FLAVOR:Marlin
+;Generated with Cura_SteamEngine 4.13.0
+M200 D0
+;LAYER:0
+;MESH:cube.stl
+;TYPE:WALL-OUTER
+G92 E0
+G1 Z0.2 F600
+G1 X0 Y0
+G1 X10 Y0 E2
+G2 X20 Y10 I0 J10 E3
+G1 E1 F2400
+G10
+G11
+G91
+G1 X1 E0.1
+G90
+M82
+;TYPE:SKIRT
+G1 X0 Y10 E4
+;End of Gcode

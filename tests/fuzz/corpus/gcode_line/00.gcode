@@ -1,0 +1,1 @@
+G1 X10.5 Y-3 E0.25 F1800 ; perimeter

@@ -1,0 +1,1 @@
+M117 Hello world

@@ -1,0 +1,1 @@
+(paren comment) G0 Z.2

@@ -1,0 +1,19 @@
+// libFuzzer target: PLY, ASCII and binary (mesh::read_mesh_from_memory).
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <string_view>
+
+#include "fuzz/fuzz_entries.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string_view bytes(reinterpret_cast<const char*>(data), size);
+  const std::string broken = rolypoly::fuzz::run_mesh(bytes, "ply");
+  if (!broken.empty()) {
+    std::fprintf(stderr, "fuzz_ply: %s\n", broken.c_str());
+    std::abort();
+  }
+  return 0;
+}
