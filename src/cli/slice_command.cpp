@@ -8,6 +8,7 @@
 // stderr is shown), 9 (no G-code written).
 
 #include <fcntl.h>
+#include <fmt/core.h>
 #include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -22,8 +23,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <fmt/core.h>
 
 #include "cli/commands.h"
 #include "cli/exit_codes.h"
@@ -139,8 +138,10 @@ RunResult run_program(const fs::path& program, const std::vector<std::string>& a
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out_file.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err_file.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
   pid_t pid = 0;
   const int rc = ::posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), envp.data());
   posix_spawn_file_actions_destroy(&actions);
@@ -172,18 +173,23 @@ int run_slice(const SliceArgs& a) {
   const std::string program = a.program.empty() ? slicer::default_program(*kind) : a.program;
   const std::optional<fs::path> binary = find_program(program);
   if (!binary) {
-    term.error(make_error(ErrorCode::kIo, fmt::format("the slicer {} is not installed (or not on PATH)", program)),
-               fmt::format("install the Debian package {}: sudo apt-get install --no-install-recommends {}",
-                           slicer::debian_package(*kind),
-                           *kind == slicer::SlicerKind::kPrusaSlicer ? "prusa-slicer" : "cura-engine cura"));
+    term.error(
+        make_error(ErrorCode::kIo,
+                   fmt::format("the slicer {} is not installed (or not on PATH)", program)),
+        fmt::format(
+            "install the Debian package {}: sudo apt-get install --no-install-recommends {}",
+            slicer::debian_package(*kind),
+            *kind == slicer::SlicerKind::kPrusaSlicer ? "prusa-slicer" : "cura-engine cura"));
     return kExitInput;
   }
   const fs::path output =
-      a.output.empty() ? folder / (*kind == slicer::SlicerKind::kPrusaSlicer ? "toy.gcode" : "toy.cura.gcode")
-                       : fs::path(a.output);
+      a.output.empty()
+          ? folder / (*kind == slicer::SlicerKind::kPrusaSlicer ? "toy.gcode" : "toy.cura.gcode")
+          : fs::path(a.output);
   WorkDir work;
   if (work.path().empty()) {
-    term.error(make_error(ErrorCode::kIo, "cannot create a temporary folder", fs::temp_directory_path().string()));
+    term.error(make_error(ErrorCode::kIo, "cannot create a temporary folder",
+                          fs::temp_directory_path().string()));
     return kExitOutput;
   }
   if (a.keep_temp) work.keep();
@@ -205,9 +211,10 @@ int run_slice(const SliceArgs& a) {
   } else {
     const fs::path definition = fs::path(a.cura_definitions) / (a.cura_definition + ".def.json");
     if (!fs::exists(definition)) {
-      term.error(make_error(ErrorCode::kIo, "Cura's printer definition is missing", definition.string()),
-                 "install the Debian package cura (it ships CuraEngine's definitions), or give "
-                 "--cura-definitions");
+      term.error(
+          make_error(ErrorCode::kIo, "Cura's printer definition is missing", definition.string()),
+          "install the Debian package cura (it ships CuraEngine's definitions), or give "
+          "--cura-definitions");
       return kExitInput;
     }
     slicer::CuraJobOptions o;
@@ -226,26 +233,32 @@ int run_slice(const SliceArgs& a) {
     job = std::move(*j);
   }
   for (const slicer::StlInput& input : job.inputs)
-    if (Status s = mesh::write_stl(input.mesh, work.path() / input.file_name, "rolypoly slice input"); !s) {
+    if (Status s =
+            mesh::write_stl(input.mesh, work.path() / input.file_name, "rolypoly slice input");
+        !s) {
       term.error(s.error());
       return kExitOutput;
     }
   std::error_code ec;
   fs::remove(output, ec);
   term.info(fmt::format("slicing with {} ...", binary->string()));
-  const RunResult r = run_program(*binary, job.args, job.env, work.path() / "stdout.txt", work.path() / "stderr.txt");
+  const RunResult r = run_program(*binary, job.args, job.env, work.path() / "stdout.txt",
+                                  work.path() / "stderr.txt");
   if (r.exit_code != 0) {
     const std::string err = read_text(work.path() / "stderr.txt");
     const std::string out = read_text(work.path() / "stdout.txt");
     const std::string shown = tail_lines(err.empty() ? out : err, 30);
-    term.error(make_error(ErrorCode::kIo,
-                          r.exit_code < 0 ? fmt::format("{} did not run: {}", binary->string(), r.error)
-                                          : fmt::format("{} failed with exit code {}", binary->string(), r.exit_code)),
-               shown.empty() ? std::string_view("it printed nothing") : std::string_view(shown));
+    term.error(
+        make_error(ErrorCode::kIo,
+                   r.exit_code < 0
+                       ? fmt::format("{} did not run: {}", binary->string(), r.error)
+                       : fmt::format("{} failed with exit code {}", binary->string(), r.exit_code)),
+        shown.empty() ? std::string_view("it printed nothing") : std::string_view(shown));
     return kExitFailure;
   }
   if (!fs::exists(output) || fs::file_size(output, ec) == 0) {
-    term.error(make_error(ErrorCode::kIo, fmt::format("{} wrote no G-code", binary->string()), output.string()),
+    term.error(make_error(ErrorCode::kIo, fmt::format("{} wrote no G-code", binary->string()),
+                          output.string()),
                tail_lines(read_text(work.path() / "stderr.txt"), 30));
     return kExitOutput;
   }
@@ -258,22 +271,31 @@ int run_slice(const SliceArgs& a) {
 void add_slice_command(CLI::App& app, CommandContext& context) {
   auto args = std::make_shared<SliceArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "slice", "Slice a design folder with a real slicer (PrusaSlicer or CuraEngine), modifiers and the print "
-               "settings the design assumed included; G-code in the plate frame of design.json");
+      "slice",
+      "Slice a design folder with a real slicer (PrusaSlicer or CuraEngine), modifiers and the "
+      "print "
+      "settings the design assumed included; G-code in the plate frame of design.json");
   cmd->add_option("--slicer", args->slicer, "prusa-slicer or cura-engine")->required();
   cmd->add_option("design_folder", args->folder, "The folder rolypoly design wrote")->required();
-  cmd->add_option("-o,--output", args->output, "G-code file (default: <folder>/toy.gcode or toy.cura.gcode)");
-  cmd->add_option("--program", args->program, "The slicer binary (default: prusa-slicer or CuraEngine on PATH)");
-  cmd->add_option("--config", args->config, "PrusaSlicer: a config .ini (printer, filament) loaded first");
+  cmd->add_option("-o,--output", args->output,
+                  "G-code file (default: <folder>/toy.gcode or toy.cura.gcode)");
+  cmd->add_option("--program", args->program,
+                  "The slicer binary (default: prusa-slicer or CuraEngine on PATH)");
+  cmd->add_option("--config", args->config,
+                  "PrusaSlicer: a config .ini (printer, filament) loaded first");
   cmd->add_option("--cura-definitions", args->cura_definitions, "CuraEngine: definitions folder")
       ->capture_default_str();
-  cmd->add_option("--cura-extruders", args->cura_extruders, "CuraEngine: extruder definitions folder")
+  cmd->add_option("--cura-extruders", args->cura_extruders,
+                  "CuraEngine: extruder definitions folder")
       ->capture_default_str();
   cmd->add_option("--cura-definition", args->cura_definition, "CuraEngine: printer definition name")
       ->capture_default_str();
-  cmd->add_option("--filament-diameter", args->filament_diameter_mm, "CuraEngine: filament diameter, mm")
-      ->check(CLI::PositiveNumber)->capture_default_str();
-  cmd->add_flag("--keep-temp", args->keep_temp, "Keep the temporary folder with the slicer's inputs and logs");
+  cmd->add_option("--filament-diameter", args->filament_diameter_mm,
+                  "CuraEngine: filament diameter, mm")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_flag("--keep-temp", args->keep_temp,
+                "Keep the temporary folder with the slicer's inputs and logs");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");
   cmd->callback([args, &context] { context.exit_code = run_slice(*args); });
 }

@@ -1,8 +1,8 @@
 #include "slicer/cura_project.h"
 
-#include <iterator>
-
 #include <fmt/format.h>
+
+#include <iterator>
 
 #include "slicer/slicer_settings.h"
 #include "slicer/xml_text.h"
@@ -24,7 +24,8 @@ Status check_mesh(const mesh::TriangleMesh& m, std::string_view name) {
     return make_error(ErrorCode::kInvalidArgument, fmt::format("object {} has no triangles", name));
   for (const Vec3& p : m.vertices)
     if (!p.allFinite())
-      return make_error(ErrorCode::kInvalidArgument, fmt::format("a vertex of {} is not finite", name));
+      return make_error(ErrorCode::kInvalidArgument,
+                        fmt::format("a vertex of {} is not finite", name));
   for (const mesh::Triangle& t : m.triangles)
     for (std::uint32_t i : t)
       if (i >= m.vertices.size())
@@ -44,7 +45,8 @@ Result<std::vector<CuraObject>> cura_objects(const Plate& plate) {
     const mesh::BoundingBox box = mesh::bounding_box(o.mesh);
     for (const Modifier& m : o.modifiers) {
       if (m.mesh.empty()) continue;
-      Result<Settings> s = cura_infill_mesh_settings(plate.print, m.nominal_percent, CuraReader::kCuraApp);
+      Result<Settings> s =
+          cura_infill_mesh_settings(plate.print, m.nominal_percent, CuraReader::kCuraApp);
       if (!s) return s.error();
       objects.push_back({o.name + " " + m.name, anchored_to_bed(m.mesh, box), std::move(*s)});
     }
@@ -54,7 +56,8 @@ Result<std::vector<CuraObject>> cura_objects(const Plate& plate) {
 
 }  // namespace
 
-mesh::TriangleMesh anchored_to_bed(const mesh::TriangleMesh& modifier, const mesh::BoundingBox& part_box) {
+mesh::TriangleMesh anchored_to_bed(const mesh::TriangleMesh& modifier,
+                                   const mesh::BoundingBox& part_box) {
   mesh::TriangleMesh out = modifier;
   const auto n = static_cast<std::uint32_t>(out.vertices.size());
   const double s = 0.5;
@@ -88,11 +91,12 @@ Result<std::string> cura_model_xml(const Plate& plate) {
   for (std::size_t i = 0; i < objects->size(); ++i) {
     const CuraObject& o = (*objects)[i];
     if (Status s = check_mesh(o.mesh, o.name); !s) return s.error();
-    fmt::format_to(it, "  <object id=\"{}\" name=\"{}\" type=\"model\">\n   <metadatagroup>\n", i + 1,
-                   xml_escaped(o.name));
+    fmt::format_to(it, "  <object id=\"{}\" name=\"{}\" type=\"model\">\n   <metadatagroup>\n",
+                   i + 1, xml_escaped(o.name));
     for (const auto& [key, value] : o.settings)
-      fmt::format_to(it, "    <metadata name=\"cura:{}\" preserve=\"true\" type=\"xs:string\">{}</metadata>\n",
-                     xml_escaped(key), xml_escaped(value));
+      fmt::format_to(
+          it, "    <metadata name=\"cura:{}\" preserve=\"true\" type=\"xs:string\">{}</metadata>\n",
+          xml_escaped(key), xml_escaped(value));
     out += "   </metadatagroup>\n   <mesh>\n    <vertices>\n";
     detail::append_vertices(out, o.mesh);
     out += "    </vertices>\n    <triangles>\n";

@@ -42,18 +42,22 @@ json plate_json(const Plate& plate, const std::vector<std::string>& region_files
   for (const PlateObject& o : plate.objects) {
     json modifiers = json::array();
     for (const Modifier& m : o.modifiers)
-      modifiers.push_back({{"name", m.name},
-                           {"fill_density_percent", m.nominal_percent},
-                           {"region_file", m.level < region_files.size() ? json(region_files[m.level]) : json(nullptr)}});
-    objects.push_back({{"name", o.name},
-                       {"fill_density_percent", o.fill_percent},
-                       {"region_file", o.level >= 0 && static_cast<std::size_t>(o.level) < region_files.size()
-                                           ? json(region_files[o.level])
-                                           : json(nullptr)},
-                       {"toy_to_plate", transform_json(o.toy_to_plate)},
-                       {"modifiers", modifiers}});
+      modifiers.push_back(
+          {{"name", m.name},
+           {"fill_density_percent", m.nominal_percent},
+           {"region_file",
+            m.level < region_files.size() ? json(region_files[m.level]) : json(nullptr)}});
+    objects.push_back(
+        {{"name", o.name},
+         {"fill_density_percent", o.fill_percent},
+         {"region_file", o.level >= 0 && static_cast<std::size_t>(o.level) < region_files.size()
+                             ? json(region_files[o.level])
+                             : json(nullptr)},
+         {"toy_to_plate", transform_json(o.toy_to_plate)},
+         {"modifiers", modifiers}});
   }
-  return {{"frame", "plate: the bed's corner at the origin, z up, mm; the G-code frame of rolypoly slice"},
+  return {{"frame",
+           "plate: the bed's corner at the origin, z up, mm; the G-code frame of rolypoly slice"},
           {"bed_mm", json::array({plate.printer.bed_x_mm, plate.printer.bed_y_mm})},
           {"files", {{"prusa_slicer", "toy.3mf"}, {"cura", "toy.cura.3mf"}}},
           {"objects", objects}};
@@ -72,16 +76,20 @@ json regions_json(const Plate& plate, const std::vector<RegionLevel>& levels,
                        {"role", own ? "the upper part's own density (no modifier needed)"
                                     : "modifier: infill density only"}});
   }
-  return {{"frame", "toy: z up, floor z = 0, mm; the same frame as upper.stl: load each region as a "
-                    "modifier of upper.stl without moving it"},
+  return {{"frame",
+           "toy: z up, floor z = 0, mm; the same frame as upper.stl: load each region as a "
+           "modifier of upper.stl without moving it"},
           {"upper_file", "upper.stl"},
           {"upper_infill_density_percent", upper.fill_percent},
           {"base_file", "base.stl"},
           {"base_infill_density_percent", 100},
           {"print",
-           {{"layer_height_mm", plate.print.layer_height_mm}, {"perimeters", plate.print.perimeters},
-            {"top_layers", plate.print.top_layers}, {"bottom_layers", plate.print.bottom_layers},
-            {"line_width_mm", plate.print.line_width_mm}, {"infill_pattern", plate.print.infill_pattern}}},
+           {{"layer_height_mm", plate.print.layer_height_mm},
+            {"perimeters", plate.print.perimeters},
+            {"top_layers", plate.print.top_layers},
+            {"bottom_layers", plate.print.bottom_layers},
+            {"line_width_mm", plate.print.line_width_mm},
+            {"infill_pattern", plate.print.infill_pattern}}},
           {"regions", regions}};
 }
 
@@ -112,10 +120,11 @@ Result<Plate> read_design_plate(const std::filesystem::path& folder) {
     printer.max_height_mm = q.at("max_height_mm").get<double>();
     printer.nozzle_mm = print.nozzle_mm;
     if (!d.contains("plate"))
-      return make_error(ErrorCode::kParse,
-                        "design.json has no \"plate\" entry: it was written by an older rolypoly; run "
-                        "rolypoly design again",
-                        json_path.string());
+      return make_error(
+          ErrorCode::kParse,
+          "design.json has no \"plate\" entry: it was written by an older rolypoly; run "
+          "rolypoly design again",
+          json_path.string());
     Placement placement;
     bool have_upper = false, have_base = false;
     for (const json& o : d.at("plate").at("objects")) {

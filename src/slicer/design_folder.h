@@ -7,7 +7,6 @@
 // output), its own fill density and its modifiers (which region file, which density).
 
 #include <filesystem>
-
 #include <nlohmann/json.hpp>
 
 #include "core/result.h"

@@ -1,8 +1,8 @@
 #include "slicer/plate.h"
 
-#include <algorithm>
-
 #include <fmt/core.h>
+
+#include <algorithm>
 
 namespace rolypoly::slicer {
 
@@ -32,8 +32,8 @@ Placement place_on_bed(const mesh::TriangleMesh& upper_toy, const mesh::Triangle
 
 Plate make_plate(const mesh::TriangleMesh& upper_toy, const mesh::TriangleMesh& base_toy,
                  const std::vector<RegionLevel>& levels, const Placement& placement,
-                 const print_model::PrintProfile& print,
-                 const print_model::PrinterProfile& printer, double default_percent) {
+                 const print_model::PrintProfile& print, const print_model::PrinterProfile& printer,
+                 double default_percent) {
   Plate plate;
   plate.print = print;
   plate.printer = printer;
@@ -44,9 +44,12 @@ Plate make_plate(const mesh::TriangleMesh& upper_toy, const mesh::TriangleMesh& 
          levels[i].nominal_percent < levels[own].nominal_percent))
       own = i;
   }
-  PlateObject upper{"upper", transformed(upper_toy, placement.upper), placement.upper,
+  PlateObject upper{"upper",
+                    transformed(upper_toy, placement.upper),
+                    placement.upper,
                     own < levels.size() ? levels[own].nominal_percent : default_percent,
-                    own < levels.size() ? static_cast<int>(own) : -1, {}};
+                    own < levels.size() ? static_cast<int>(own) : -1,
+                    {}};
   for (std::size_t i = 0; i < levels.size(); ++i) {
     if (i == own) continue;
     upper.modifiers.push_back({fmt::format("infill {:.1f} %", levels[i].nominal_percent),
@@ -54,7 +57,8 @@ Plate make_plate(const mesh::TriangleMesh& upper_toy, const mesh::TriangleMesh& 
                                transformed(levels[i].region, placement.upper)});
   }
   plate.objects.push_back(std::move(upper));
-  plate.objects.push_back({"base", transformed(base_toy, placement.base), placement.base, 100.0, -1, {}});
+  plate.objects.push_back(
+      {"base", transformed(base_toy, placement.base), placement.base, 100.0, -1, {}});
   return plate;
 }
 
@@ -64,15 +68,17 @@ Status check_fits_bed(const Plate& plate) {
     const mesh::BoundingBox b = mesh::bounding_box(o.mesh);
     if (b.min.x() < -kSlack || b.min.y() < -kSlack || b.max.x() > plate.printer.bed_x_mm + kSlack ||
         b.max.y() > plate.printer.bed_y_mm + kSlack)
-      return make_error(ErrorCode::kInfeasible,
-                        fmt::format("the {} part spans x {:.1f}..{:.1f}, y {:.1f}..{:.1f} mm: it does not fit "
-                                    "the {} × {} mm bed of {}; design a smaller toy (--height)",
-                                    o.name, b.min.x(), b.max.x(), b.min.y(), b.max.y(),
-                                    plate.printer.bed_x_mm, plate.printer.bed_y_mm, plate.printer.name));
+      return make_error(
+          ErrorCode::kInfeasible,
+          fmt::format("the {} part spans x {:.1f}..{:.1f}, y {:.1f}..{:.1f} mm: it does not fit "
+                      "the {} × {} mm bed of {}; design a smaller toy (--height)",
+                      o.name, b.min.x(), b.max.x(), b.min.y(), b.max.y(), plate.printer.bed_x_mm,
+                      plate.printer.bed_y_mm, plate.printer.name));
     if (plate.printer.max_height_mm > 0 && b.max.z() > plate.printer.max_height_mm + kSlack)
-      return make_error(ErrorCode::kInfeasible,
-                        fmt::format("the {} part is {:.1f} mm tall, more than the {:.0f} mm {} can print",
-                                    o.name, b.max.z(), plate.printer.max_height_mm, plate.printer.name));
+      return make_error(
+          ErrorCode::kInfeasible,
+          fmt::format("the {} part is {:.1f} mm tall, more than the {:.0f} mm {} can print", o.name,
+                      b.max.z(), plate.printer.max_height_mm, plate.printer.name));
   }
   return ok_status();
 }

@@ -52,10 +52,10 @@ struct Modifier {
 
 struct PlateObject {
   std::string name;
-  mesh::TriangleMesh mesh;       // plate coordinates
+  mesh::TriangleMesh mesh;  // plate coordinates
   RigidTransform toy_to_plate;
-  double fill_percent = 0.0;     // the object's own infill density
-  int level = -1;                // the level that density comes from, -1 for none
+  double fill_percent = 0.0;  // the object's own infill density
+  int level = -1;             // the level that density comes from, -1 for none
   std::vector<Modifier> modifiers;
 };
 
@@ -71,8 +71,8 @@ struct Plate {
 // `default_percent`).
 Plate make_plate(const mesh::TriangleMesh& upper_toy, const mesh::TriangleMesh& base_toy,
                  const std::vector<RegionLevel>& levels, const Placement& placement,
-                 const print_model::PrintProfile& print,
-                 const print_model::PrinterProfile& printer, double default_percent = 20.0);
+                 const print_model::PrintProfile& print, const print_model::PrinterProfile& printer,
+                 double default_percent = 20.0);
 
 // kInfeasible, saying which part and by how much, when a part leaves the bed or is taller
 // than the printer allows.

@@ -1,8 +1,8 @@
 #include "slicer/prusa_project.h"
 
-#include <iterator>
-
 #include <fmt/format.h>
+
+#include <iterator>
 
 #include "slicer/slicer_settings.h"
 #include "slicer/xml_text.h"
@@ -64,7 +64,8 @@ Result<std::string> prusa_model_xml(const Plate& plate) {
   for (std::size_t i = 0; i < plate.objects.size(); ++i) {
     const PlateObject& o = plate.objects[i];
     if (Status s = check_object(o, i); !s) return s.error();
-    fmt::format_to(it, "  <object id=\"{}\" name=\"{}\" type=\"model\">\n   <mesh>\n    <vertices>\n",
+    fmt::format_to(it,
+                   "  <object id=\"{}\" name=\"{}\" type=\"model\">\n   <mesh>\n    <vertices>\n",
                    i + 1, xml_escaped(o.name));
     const std::vector<VolumeRef> volumes = volumes_of(o);
     for (const VolumeRef& v : volumes) detail::append_vertices(out, *v.mesh);
@@ -78,8 +79,9 @@ Result<std::string> prusa_model_xml(const Plate& plate) {
   }
   out += " </resources>\n <build>\n";
   for (std::size_t i = 0; i < plate.objects.size(); ++i)
-    fmt::format_to(it, "  <item objectid=\"{}\" transform=\"1 0 0 0 1 0 0 0 1 0 0 0\" printable=\"1\"/>\n",
-                   i + 1);
+    fmt::format_to(
+        it, "  <item objectid=\"{}\" transform=\"1 0 0 0 1 0 0 0 1 0 0 0\" printable=\"1\"/>\n",
+        i + 1);
   out += " </build>\n</model>\n";
   return out;
 }

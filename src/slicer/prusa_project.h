@@ -19,8 +19,8 @@ namespace rolypoly::slicer {
 
 // Errors: kInvalidArgument for an object without triangles or a non-finite coordinate,
 // kInvalidArgument/kUnsupported for an infill pattern PrusaSlicer lacks.
-Result<std::string> prusa_model_xml(const Plate& plate);   // 3D/3dmodel.model
-Result<std::string> prusa_config_xml(const Plate& plate);  // Metadata/Slic3r_PE_model.config
+Result<std::string> prusa_model_xml(const Plate& plate);      // 3D/3dmodel.model
+Result<std::string> prusa_config_xml(const Plate& plate);     // Metadata/Slic3r_PE_model.config
 Result<std::string> prusa_project_bytes(const Plate& plate);  // the whole zip
 
 }  // namespace rolypoly::slicer

@@ -18,33 +18,37 @@ std::string default_program(SlicerKind kind) {
 }
 
 std::string debian_package(SlicerKind kind) {
-  return kind == SlicerKind::kPrusaSlicer ? "prusa-slicer" : "cura-engine (and cura for its printer definitions)";
+  return kind == SlicerKind::kPrusaSlicer ? "prusa-slicer"
+                                          : "cura-engine (and cura for its printer definitions)";
 }
 
 SliceJob prusa_slicer_job(const Plate& plate, const PrusaJobOptions& o) {
   SliceJob job;
   job.program = o.program;
-  const std::string w = number_text(plate.printer.bed_x_mm), d = number_text(plate.printer.bed_y_mm);
+  const std::string w = number_text(plate.printer.bed_x_mm),
+                    d = number_text(plate.printer.bed_y_mm);
   job.args = {"--export-gcode", "--dont-arrange"};
   if (o.config_ini) job.args.insert(job.args.end(), {"--load", o.config_ini->string()});
   job.args.insert(job.args.end(),
-                  {"--bed-shape", fmt::format("0x0,{0}x0,{0}x{1},0x{1}", w, d),
-                   "--nozzle-diameter", number_text(plate.print.nozzle_mm),
-                   "--first-layer-height", number_text(plate.print.layer_height_mm),
-                   "--gcode-label-objects",
-                   "-o", o.output_gcode.string(), o.project_3mf.string()});
+                  {"--bed-shape", fmt::format("0x0,{0}x0,{0}x{1},0x{1}", w, d), "--nozzle-diameter",
+                   number_text(plate.print.nozzle_mm), "--first-layer-height",
+                   number_text(plate.print.layer_height_mm), "--gcode-label-objects", "-o",
+                   o.output_gcode.string(), o.project_3mf.string()});
   if (plate.printer.max_height_mm > 0)
-    job.args.insert(job.args.end() - 3, {"--max-print-height", number_text(plate.printer.max_height_mm)});
+    job.args.insert(job.args.end() - 3,
+                    {"--max-print-height", number_text(plate.printer.max_height_mm)});
   return job;
 }
 
 Result<SliceJob> cura_engine_job(const Plate& plate, const CuraJobOptions& o) {
   SliceJob job;
   job.program = o.program;
-  job.env = {{"CURA_ENGINE_SEARCH_PATH", o.definitions_dir.string() + ":" + o.extruders_dir.string()}};
+  job.env = {
+      {"CURA_ENGINE_SEARCH_PATH", o.definitions_dir.string() + ":" + o.extruders_dir.string()}};
   job.args = {"slice", "-j", (o.definitions_dir / (o.definition + ".def.json")).string()};
   auto add = [&](const Settings& settings) {
-    for (const auto& [key, value] : settings) job.args.insert(job.args.end(), {"-s", key + "=" + value});
+    for (const auto& [key, value] : settings)
+      job.args.insert(job.args.end(), {"-s", key + "=" + value});
   };
   add(cura_global_settings(plate.print, plate.printer));
   add({{"adhesion_type", "skirt"}});
@@ -74,7 +78,8 @@ Result<SliceJob> cura_engine_job(const Plate& plate, const CuraJobOptions& o) {
       if (m.mesh.empty()) continue;
       Result<Settings> s = cura_infill_mesh_settings(plate.print, m.nominal_percent);
       if (!s) return s.error();
-      load(fmt::format("{}_infill_{}_{:.1f}pct.stl", object.name, i, m.nominal_percent), m.mesh, *s);
+      load(fmt::format("{}_infill_{}_{:.1f}pct.stl", object.name, i, m.nominal_percent), m.mesh,
+           *s);
     }
   job.args.insert(job.args.end(), {"-o", o.output_gcode.string()});
   return job;

@@ -40,13 +40,13 @@ struct StlInput {
 
 struct SliceJob {
   std::string program;
-  std::vector<std::string> args;  // without the program
+  std::vector<std::string> args;                         // without the program
   std::vector<std::pair<std::string, std::string>> env;  // added to the environment
-  std::vector<StlInput> inputs;   // to be written into the work folder first
+  std::vector<StlInput> inputs;                          // to be written into the work folder first
 };
 
 struct PrusaJobOptions {
-  std::filesystem::path project_3mf;           // toy.3mf
+  std::filesystem::path project_3mf;  // toy.3mf
   std::filesystem::path output_gcode;
   std::optional<std::filesystem::path> config_ini;  // the user's printer/filament (--load)
   std::string program = "prusa-slicer";

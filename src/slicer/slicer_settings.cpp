@@ -1,11 +1,11 @@
 #include "slicer/slicer_settings.h"
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
-
-#include <fmt/core.h>
 
 namespace rolypoly::slicer {
 namespace {
@@ -29,10 +29,11 @@ constexpr std::array<PatternNames, 9> kPatterns{{
 Result<const PatternNames*> find_pattern(std::string_view pattern) {
   for (const PatternNames& p : kPatterns)
     if (p.ours == pattern) return &p;
-  return make_error(ErrorCode::kInvalidArgument,
-                    fmt::format("unknown infill pattern \"{}\" (known: rectilinear, lines, grid, gyroid, "
-                                "cubic, triangles, honeycomb, concentric, lightning)",
-                                pattern));
+  return make_error(
+      ErrorCode::kInvalidArgument,
+      fmt::format("unknown infill pattern \"{}\" (known: rectilinear, lines, grid, gyroid, "
+                  "cubic, triangles, honeycomb, concentric, lightning)",
+                  pattern));
 }
 
 bool solid(double percent) { return percent >= 100.0 - 1e-9; }
@@ -49,9 +50,10 @@ Result<std::string> cura_infill_pattern(std::string_view pattern) {
   Result<const PatternNames*> p = find_pattern(pattern);
   if (!p) return p.error();
   if ((*p)->cura.empty())
-    return make_error(ErrorCode::kUnsupported,
-                      fmt::format("Cura has no \"{}\" infill pattern: design with another print profile",
-                                  pattern));
+    return make_error(
+        ErrorCode::kUnsupported,
+        fmt::format("Cura has no \"{}\" infill pattern: design with another print profile",
+                    pattern));
   return std::string((*p)->cura);
 }
 
@@ -64,15 +66,16 @@ std::string number_text(double value) {
 std::string percent_text(double percent) {
   const double rounded = std::round(percent * 100.0) / 100.0;
   std::array<char, 32> buf{};
-  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), rounded,
-                               std::chars_format::fixed, 2);
+  const auto r =
+      std::to_chars(buf.data(), buf.data() + buf.size(), rounded, std::chars_format::fixed, 2);
   std::string s(buf.data(), r.ptr);
   while (!s.empty() && s.back() == '0') s.pop_back();
   if (!s.empty() && s.back() == '.') s.pop_back();
   return s + "%";
 }
 
-double cura_infill_line_distance_mm(std::string_view p, double line_width_mm, double density_percent) {
+double cura_infill_line_distance_mm(std::string_view p, double line_width_mm,
+                                    double density_percent) {
   if (density_percent <= 0) return 0.0;
   double factor = 1.0;
   if (p == "grid" || p == "tetrahedral" || p == "quarter_cubic")
@@ -84,7 +87,8 @@ double cura_infill_line_distance_mm(std::string_view p, double line_width_mm, do
   return line_width_mm * 100.0 / density_percent * factor;
 }
 
-Result<Settings> prusa_object_settings(const print_model::PrintProfile& print, double fill_percent) {
+Result<Settings> prusa_object_settings(const print_model::PrintProfile& print,
+                                       double fill_percent) {
   Result<std::string> pattern = prusa_fill_pattern(print.infill_pattern);
   if (!pattern) return pattern.error();
   const std::string width = number_text(print.line_width_mm);
@@ -149,8 +153,8 @@ Result<Settings> cura_mesh_settings(const print_model::PrintProfile& print, doub
   return s;
 }
 
-Result<Settings> cura_infill_mesh_settings(const print_model::PrintProfile& print, double fill_percent,
-                                           CuraReader reader) {
+Result<Settings> cura_infill_mesh_settings(const print_model::PrintProfile& print,
+                                           double fill_percent, CuraReader reader) {
   Result<std::string> pattern = cura_infill_pattern(print.infill_pattern);
   if (!pattern) return pattern.error();
   const std::string width = number_text(print.line_width_mm);

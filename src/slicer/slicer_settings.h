@@ -37,8 +37,7 @@ double cura_infill_line_distance_mm(std::string_view cura_pattern, double line_w
 // PrusaSlicer object settings: the shell, layer height, extrusion widths, pattern and
 // density. A solid object (100 %) uses rectilinear, since PrusaSlicer refuses most sparse
 // patterns at 100 %.
-Result<Settings> prusa_object_settings(const print_model::PrintProfile& print,
-                                       double fill_percent);
+Result<Settings> prusa_object_settings(const print_model::PrintProfile& print, double fill_percent);
 // A modifier volume's settings: density, and rectilinear when it is solid.
 Settings prusa_modifier_settings(double fill_percent);
 

@@ -13,7 +13,7 @@ namespace rolypoly::slicer::detail {
 // dropped.
 std::string xml_escaped(std::string_view text);
 
-extern const std::string_view kContentTypesXml;  // [Content_Types].xml
+extern const std::string_view kContentTypesXml;   // [Content_Types].xml
 extern const std::string_view kRelationshipsXml;  // _rels/.rels → /3D/3dmodel.model
 
 // Appends the vertices of `m` then its triangles with `first_vertex` added to every index

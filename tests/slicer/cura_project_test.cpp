@@ -26,7 +26,8 @@ std::vector<CuraObjectView> cura_objects(const std::string& bytes) {
   EXPECT_TRUE(doc.load_string(zip_entry(bytes, "3D/3dmodel.model").c_str()));
   std::vector<CuraObjectView> out;
   const pugi::xml_node model = doc.child("model");
-  EXPECT_STREQ(model.attribute("xmlns:cura").value(), "http://software.ultimaker.com/xml/cura/3mf/2015/10");
+  EXPECT_STREQ(model.attribute("xmlns:cura").value(),
+               "http://software.ultimaker.com/xml/cura/3mf/2015/10");
   for (pugi::xml_node o : model.child("resources").children("object")) {
     CuraObjectView v;
     v.name = o.attribute("name").value();
@@ -48,7 +49,8 @@ std::vector<CuraObjectView> cura_objects(const std::string& bytes) {
 }
 
 TEST(CuraProject, PartsAndInfillMeshesAreObjectsWithCuraSettings) {
-  const std::vector<CuraObjectView> objects = cura_objects(*cura_project_bytes(test_fixture::cube_plate()));
+  const std::vector<CuraObjectView> objects =
+      cura_objects(*cura_project_bytes(test_fixture::cube_plate()));
   ASSERT_EQ(objects.size(), 3u);
   EXPECT_EQ(objects[0].name, "upper");
   EXPECT_EQ(objects[0].settings.at("infill_sparse_density"), "15");
@@ -68,10 +70,11 @@ TEST(CuraProject, PartsAndInfillMeshesAreObjectsWithCuraSettings) {
 TEST(CuraProject, EveryObjectReachesDownToTheBed) {
   // The modifier of the upper half floats 12 mm up: its anchor keeps it there.
   Plate plate = test_fixture::cube_plate();
-  plate.objects[0].modifiers[0].mesh = transformed(test::box_mesh(Vec3(-13, -13, test_fixture::kH + 12),
-                                                                  Vec3(13, 13, test_fixture::kH + 25)),
-                                                   plate.objects[0].toy_to_plate);
-  for (const CuraObjectView& o : cura_objects(*cura_project_bytes(plate))) EXPECT_LE(o.min_z, 0.0) << o.name;
+  plate.objects[0].modifiers[0].mesh = transformed(
+      test::box_mesh(Vec3(-13, -13, test_fixture::kH + 12), Vec3(13, 13, test_fixture::kH + 25)),
+      plate.objects[0].toy_to_plate);
+  for (const CuraObjectView& o : cura_objects(*cura_project_bytes(plate)))
+    EXPECT_LE(o.min_z, 0.0) << o.name;
 }
 
 TEST(CuraProject, AnchorStandsOutsideThePartOnTheBed) {
@@ -87,7 +90,8 @@ TEST(CuraProject, AnchorStandsOutsideThePartOnTheBed) {
   // Closed and outward: the signed volume is the box's plus the tetrahedron's.
   double volume = 0;
   for (const mesh::Triangle& t : anchored.triangles)
-    volume += anchored.vertices[t[0]].dot(anchored.vertices[t[1]].cross(anchored.vertices[t[2]])) / 6.0;
+    volume +=
+        anchored.vertices[t[0]].dot(anchored.vertices[t[1]].cross(anchored.vertices[t[2]])) / 6.0;
   EXPECT_NEAR(volume, 6 * 6 * 4 + 0.125 / 6, 1e-9);
 }
 

@@ -23,7 +23,8 @@ using namespace test_support;
 std::map<std::string, std::string> metadata_of(const pugi::xml_node& node, const char* type) {
   std::map<std::string, std::string> m;
   for (pugi::xml_node e : node.children("metadata"))
-    if (std::string(e.attribute("type").value()) == type) m[e.attribute("key").value()] = e.attribute("value").value();
+    if (std::string(e.attribute("type").value()) == type)
+      m[e.attribute("key").value()] = e.attribute("value").value();
   return m;
 }
 
@@ -34,7 +35,8 @@ TEST(PrusaProject, ModelHasVersionAndOneSharedMeshPerObject) {
   ASSERT_TRUE(doc.load_string(zip_entry(bytes, "3D/3dmodel.model").c_str()));
   const pugi::xml_node model = doc.child("model");
   EXPECT_STREQ(model.attribute("unit").value(), "millimeter");
-  EXPECT_STREQ(model.find_child_by_attribute("metadata", "name", "slic3rpe:Version3mf").text().get(), "1");
+  EXPECT_STREQ(
+      model.find_child_by_attribute("metadata", "name", "slic3rpe:Version3mf").text().get(), "1");
   std::vector<pugi::xml_node> objects;
   for (pugi::xml_node o : model.child("resources").children("object")) objects.push_back(o);
   ASSERT_EQ(objects.size(), 2u);
@@ -45,7 +47,8 @@ TEST(PrusaProject, ModelHasVersionAndOneSharedMeshPerObject) {
   for (pugi::xml_node v : mesh.child("vertices").children("vertex")) (void)v, ++vertices;
   for (pugi::xml_node t : mesh.child("triangles").children("triangle")) {
     ++triangles;
-    for (const char* a : {"v1", "v2", "v3"}) max_index = std::max<std::size_t>(max_index, t.attribute(a).as_ullong());
+    for (const char* a : {"v1", "v2", "v3"})
+      max_index = std::max<std::size_t>(max_index, t.attribute(a).as_ullong());
   }
   EXPECT_EQ(vertices, 16u);
   EXPECT_EQ(triangles, 24u);
@@ -65,7 +68,8 @@ TEST(PrusaProject, ModelHasVersionAndOneSharedMeshPerObject) {
 TEST(PrusaProject, ConfigGivesSettingsAndModifierVolumes) {
   const Plate plate = test_fixture::cube_plate();
   pugi::xml_document doc;
-  ASSERT_TRUE(doc.load_string(zip_entry(*prusa_project_bytes(plate), "Metadata/Slic3r_PE_model.config").c_str()));
+  ASSERT_TRUE(doc.load_string(
+      zip_entry(*prusa_project_bytes(plate), "Metadata/Slic3r_PE_model.config").c_str()));
   std::vector<pugi::xml_node> objects;
   for (pugi::xml_node o : doc.child("config").children("object")) objects.push_back(o);
   ASSERT_EQ(objects.size(), 2u);
@@ -91,15 +95,18 @@ TEST(PrusaProject, ConfigGivesSettingsAndModifierVolumes) {
   const auto base = metadata_of(objects[1], "object");
   EXPECT_EQ(base.at("fill_density"), "100%");
   EXPECT_EQ(base.at("fill_pattern"), "rectilinear");
-  EXPECT_EQ(std::distance(objects[1].children("volume").begin(), objects[1].children("volume").end()), 1);
+  EXPECT_EQ(
+      std::distance(objects[1].children("volume").begin(), objects[1].children("volume").end()), 1);
 }
 
 TEST(PrusaProject, SameBytesEachTime) {
-  EXPECT_EQ(*prusa_project_bytes(test_fixture::cube_plate()), *prusa_project_bytes(test_fixture::cube_plate()));
+  EXPECT_EQ(*prusa_project_bytes(test_fixture::cube_plate()),
+            *prusa_project_bytes(test_fixture::cube_plate()));
 }
 
 TEST(PrusaProject, PatternPrusaSlicerLacksIsAnError) {
-  EXPECT_FALSE(prusa_project_bytes(test_fixture::cube_plate(test_fixture::print_profile("voronoi"))).ok());
+  EXPECT_FALSE(
+      prusa_project_bytes(test_fixture::cube_plate(test_fixture::print_profile("voronoi"))).ok());
 }
 
 // The real slicer, on the file as is: the modifier's half of U gets far more sparse
@@ -111,22 +118,26 @@ TEST(PrusaProject, PrusaSlicerSlicesItAsIsWithTheModifierInPlace) {
   const Plate plate = test_fixture::cube_plate(test_fixture::print_profile("rectilinear"));
   write_text(dir.file("toy.3mf"), *prusa_project_bytes(plate));
   const std::string gcode = dir.file("toy.gcode");
-  const int rc = run_shell("prusa-slicer --export-gcode --dont-arrange --bed-shape 0x0,250x0,250x210,0x210 "
-                           "--first-layer-height 0.2 --fill-density 50% --perimeters 5 -o '" + gcode + "' '" +
-                           dir.file("toy.3mf") + "' > '" + dir.file("log.txt") + "' 2>&1");
+  const int rc = run_shell(
+      "prusa-slicer --export-gcode --dont-arrange --bed-shape 0x0,250x0,250x210,0x210 "
+      "--first-layer-height 0.2 --fill-density 50% --perimeters 5 -o '" +
+      gcode + "' '" + dir.file("toy.3mf") + "' > '" + dir.file("log.txt") + "' 2>&1");
   ASSERT_EQ(rc, 0) << read_text(dir.file("log.txt"));
   const PlateObject& u = plate.objects[0];
-  const mesh::BoundingBox bu = mesh::bounding_box(u.mesh), bl = mesh::bounding_box(plate.objects[1].mesh);
+  const mesh::BoundingBox bu = mesh::bounding_box(u.mesh),
+                          bl = mesh::bounding_box(plate.objects[1].mesh);
   gcode::ReadOptions o;
   const double split = 12.0;  // the modifier covers U's lower half (plate z < 12)
-  o.region_of = gcode::box_classifier({{bu.min - Vec3(1, 1, 1), Vec3(bu.max.x() + 1, bu.max.y() + 1, split), 0},
-                                       {Vec3(bu.min.x() - 1, bu.min.y() - 1, split), bu.max + Vec3(1, 1, 1), 1},
-                                       {bl.min - Vec3(1, 1, 1), bl.max + Vec3(1, 1, 1), 2}});
+  o.region_of = gcode::box_classifier(
+      {{bu.min - Vec3(1, 1, 1), Vec3(bu.max.x() + 1, bu.max.y() + 1, split), 0},
+       {Vec3(bu.min.x() - 1, bu.min.y() - 1, split), bu.max + Vec3(1, 1, 1), 1},
+       {bl.min - Vec3(1, 1, 1), bl.max + Vec3(1, 1, 1), 2}});
   auto r = gcode::measure_gcode(gcode, o);
   ASSERT_TRUE(r.ok()) << r.error().describe();
   ASSERT_EQ(r->by_region.size(), 3u);
   const auto sparse = static_cast<std::size_t>(gcode::FeatureClass::kSparseInfill);
-  const double dense = r->by_region[0][sparse].volume.zeroth, light = r->by_region[1][sparse].volume.zeroth;
+  const double dense = r->by_region[0][sparse].volume.zeroth,
+               light = r->by_region[1][sparse].volume.zeroth;
   EXPECT_GT(dense, 3.0 * light) << dense << " vs " << light;
   EXPECT_GT(light, 0.0);
   // Nothing outside the parts' boxes: --dont-arrange kept the placement.
@@ -140,6 +151,48 @@ TEST(PrusaProject, PrusaSlicerSlicesItAsIsWithTheModifierInPlace) {
   const auto wall = static_cast<std::size_t>(gcode::FeatureClass::kWall);
   const double walls = r->by_region[0][wall].volume.zeroth + r->by_region[1][wall].volume.zeroth;
   EXPECT_NEAR(walls / (4 * 24 * 0.9 * 24), 1.0, 0.2) << walls;
+}
+
+}  // namespace
+}  // namespace rolypoly::slicer
+
+namespace rolypoly::slicer {
+namespace {
+
+using namespace test_support;
+
+// PrusaSlicer's own re-export (--export-3mf) of our file still has the modifier as a
+// ParameterModifier with its density, and the objects' settings.
+TEST(PrusaProject, PrusaSlicerReexportKeepsTheModifiersAndDensities) {
+  if (!have_program("prusa-slicer")) GTEST_SKIP() << "prusa-slicer is not installed";
+  test::TempDir dir;
+  write_text(dir.file("toy.3mf"), *prusa_project_bytes(test_fixture::cube_plate()));
+  const int rc = run_shell("prusa-slicer --export-3mf --dont-arrange -o '" + dir.file("again.3mf") +
+                           "' '" + dir.file("toy.3mf") + "' > '" + dir.file("log.txt") + "' 2>&1");
+  ASSERT_EQ(rc, 0) << read_text(dir.file("log.txt"));
+  pugi::xml_document doc;
+  ASSERT_TRUE(doc.load_string(
+      zip_entry(read_text(dir.file("again.3mf")), "Metadata/Slic3r_PE_model.config").c_str()));
+  std::vector<std::map<std::string, std::string>> objects, volumes;
+  for (pugi::xml_node o : doc.child("config").children("object")) {
+    std::map<std::string, std::string> m;
+    for (pugi::xml_node e : o.children("metadata"))
+      m[e.attribute("key").value()] = e.attribute("value").value();
+    objects.push_back(m);
+    for (pugi::xml_node v : o.children("volume")) {
+      std::map<std::string, std::string> vm;
+      for (pugi::xml_node e : v.children("metadata"))
+        vm[e.attribute("key").value()] = e.attribute("value").value();
+      volumes.push_back(vm);
+    }
+  }
+  ASSERT_EQ(objects.size(), 2u);
+  EXPECT_EQ(objects[0]["fill_density"], "15%");
+  EXPECT_EQ(objects[0]["perimeters"], "2");
+  EXPECT_EQ(objects[1]["fill_density"], "100%");
+  ASSERT_EQ(volumes.size(), 3u);
+  EXPECT_EQ(volumes[1]["volume_type"], "ParameterModifier");
+  EXPECT_EQ(volumes[1]["fill_density"], "80%");
 }
 
 }  // namespace

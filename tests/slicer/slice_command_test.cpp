@@ -2,14 +2,13 @@
 // PrusaSlicer and CuraEngine, and the G-code read back per design region: each region's
 // deposited sparse infill against the design's prediction (volume fraction × the region's
 // sparse-infill volume), and the dense region denser than the sparse one.
+#include <fmt/core.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
 #include <cmath>
 #include <filesystem>
 #include <memory>
-
-#include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
 #include "gcode/measure.h"
@@ -18,9 +17,9 @@
 #include "slicer/design_folder.h"
 #include "slicer/prusa_project.h"
 #include "slicer/slice_job.h"
-#include "support/solids.h"
 #include "slicer/slicer_test_support.h"
 #include "support/run_command.h"
+#include "support/solids.h"
 
 namespace rolypoly::slicer {
 namespace {
@@ -31,7 +30,9 @@ using nlohmann::json;
 
 const std::string kCli = ROLYPOLY_CLI_PATH;
 
-json read_design(const std::string& folder) { return json::parse(read_text(fs::path(folder) / "design.json")); }
+json read_design(const std::string& folder) {
+  return json::parse(read_text(fs::path(folder) / "design.json"));
+}
 const fs::path kExample = fs::path(ROLYPOLY_SOURCE_DIR) / "examples" / "spot.stl";
 
 // One design shared by the suite: spot, 40 mm tall, the default 0.2 mm profile.
@@ -59,9 +60,9 @@ std::string SliceCommand::design_log_;
 
 struct RegionFigures {
   double nominal_percent = 0, fraction = 0, infill_volume_mm3 = 0;
-  double predicted_mm3 = 0;   // fraction × infill volume
-  double sparse_mm3 = 0;      // deposited, sparse-infill class
-  double infill_mm3 = 0;      // deposited, sparse + solid infill classes
+  double predicted_mm3 = 0;  // fraction × infill volume
+  double sparse_mm3 = 0;     // deposited, sparse-infill class
+  double infill_mm3 = 0;     // deposited, sparse + solid infill classes
 };
 
 // Deposits classified by the design's grid cells, through U's toy → plate map.
@@ -74,7 +75,8 @@ std::vector<RegionFigures> measure_regions(const fs::path& gcode, const json& d,
   std::vector<int> level_of(static_cast<std::size_t>(nx) * ny * nz, -1);
   std::vector<RegionFigures> regions;
   for (const json& r : d.at("regions")) {
-    for (std::size_t c : r.at("cells").get<std::vector<std::size_t>>()) level_of.at(c) = static_cast<int>(regions.size());
+    for (std::size_t c : r.at("cells").get<std::vector<std::size_t>>())
+      level_of.at(c) = static_cast<int>(regions.size());
     RegionFigures f;
     f.nominal_percent = r["nominal_infill_percent"];
     f.fraction = r["volume_fraction"];
@@ -110,11 +112,13 @@ std::vector<RegionFigures> measure_regions(const fs::path& gcode, const json& d,
 
 void print_figures(const std::string& slicer, const std::vector<RegionFigures>& regions) {
   for (const RegionFigures& f : regions)
-    std::printf("[%s] region %.1f %%: infill volume %.0f mm³, predicted %.0f mm³, deposited sparse %.0f mm³ "
-                "(%.3f of predicted), sparse+solid %.0f mm³ (%.3f of the region's infill volume)\n",
-                slicer.c_str(), f.nominal_percent, f.infill_volume_mm3, f.predicted_mm3, f.sparse_mm3,
-                f.predicted_mm3 > 0 ? f.sparse_mm3 / f.predicted_mm3 : 0.0, f.infill_mm3,
-                f.infill_volume_mm3 > 0 ? f.infill_mm3 / f.infill_volume_mm3 : 0.0);
+    std::printf(
+        "[%s] region %.1f %%: infill volume %.0f mm³, predicted %.0f mm³, deposited sparse %.0f "
+        "mm³ "
+        "(%.3f of predicted), sparse+solid %.0f mm³ (%.3f of the region's infill volume)\n",
+        slicer.c_str(), f.nominal_percent, f.infill_volume_mm3, f.predicted_mm3, f.sparse_mm3,
+        f.predicted_mm3 > 0 ? f.sparse_mm3 / f.predicted_mm3 : 0.0, f.infill_mm3,
+        f.infill_volume_mm3 > 0 ? f.infill_mm3 / f.infill_volume_mm3 : 0.0);
 }
 
 // Regions large enough to hold several infill lines (500 mm³ of infill volume or more):
@@ -128,9 +132,11 @@ void check_regions(const std::vector<RegionFigures>& all) {
   ASSERT_GE(regions.size(), 2u);
   for (const RegionFigures& f : regions) {
     if (f.nominal_percent < 100.0 - 1e-9)
-      EXPECT_NEAR(f.sparse_mm3 / f.predicted_mm3, 1.0, 0.10) << "region " << f.nominal_percent << " %";
+      EXPECT_NEAR(f.sparse_mm3 / f.predicted_mm3, 1.0, 0.10)
+          << "region " << f.nominal_percent << " %";
     else
-      EXPECT_NEAR(f.infill_mm3 / f.predicted_mm3, 1.0, 0.15) << "region " << f.nominal_percent << " %";
+      EXPECT_NEAR(f.infill_mm3 / f.predicted_mm3, 1.0, 0.15)
+          << "region " << f.nominal_percent << " %";
   }
   for (std::size_t i = 1; i < regions.size(); ++i)
     EXPECT_GT(regions[i].infill_mm3 / regions[i].infill_volume_mm3,
@@ -154,7 +160,8 @@ std::optional<fs::path> slice_plate(SlicerKind kind, const Plate& plate, const t
     o.output_gcode = gcode;
     fs::create_directories(o.work_dir);
     job = *cura_engine_job(plate, o);
-    for (const StlInput& in : job.inputs) EXPECT_TRUE(mesh::write_stl(in.mesh, o.work_dir / in.file_name).ok());
+    for (const StlInput& in : job.inputs)
+      EXPECT_TRUE(mesh::write_stl(in.mesh, o.work_dir / in.file_name).ok());
   }
   std::vector<std::string> argv{job.program};
   argv.insert(argv.end(), job.args.begin(), job.args.end());
@@ -189,7 +196,8 @@ double measured_fraction(SlicerKind kind, double nominal_percent, const test::Te
   const print_model::PrintProfile& p = plate.print;
   const double side = 20.0 - 2 * p.wall_thickness_mm();
   const double inside = side * side * (20.0 - p.top_thickness_mm() - p.bottom_thickness_mm());
-  return r->by_class[static_cast<std::size_t>(gcode::FeatureClass::kSparseInfill)].volume.zeroth / inside;
+  return r->by_class[static_cast<std::size_t>(gcode::FeatureClass::kSparseInfill)].volume.zeroth /
+         inside;
 }
 
 // Calibrates the slicer at 10 % and 40 %, designs spot with that profile, slices the
@@ -199,7 +207,8 @@ void design_slice_and_check(SlicerKind kind, const std::string& slicer_flag) {
   const double f10 = measured_fraction(kind, 10, dir), f40 = measured_fraction(kind, 40, dir);
   ASSERT_GT(f10, 0.0);
   ASSERT_GT(f40, f10);
-  std::printf("[%s] calibration cube: nominal 10 %% → %.4f, 40 %% → %.4f\n", slicer_flag.c_str(), f10, f40);
+  std::printf("[%s] calibration cube: nominal 10 %% → %.4f, 40 %% → %.4f\n", slicer_flag.c_str(),
+              f10, f40);
   const json profile = {{"kind", "density"},
                         {"name", slicer_flag + " gyroid, one-cube calibration (test)"},
                         {"measured", true},
@@ -209,19 +218,20 @@ void design_slice_and_check(SlicerKind kind, const std::string& slicer_flag) {
                                                 json::array({40, f40}), json::array({100, 1.0})})}};
   write_text(dir.file("profile.json"), profile.dump());
   const std::string folder = dir.file("toy");
-  const test::CommandResult d = test::run_command({kCli, "design", kExample.string(), "--up", "+y", "--height", "40",
-                                                   "--density-profile", dir.file("profile.json"), "-o", folder, "-q"});
+  const test::CommandResult d =
+      test::run_command({kCli, "design", kExample.string(), "--up", "+y", "--height", "40",
+                         "--density-profile", dir.file("profile.json"), "-o", folder, "-q"});
   ASSERT_EQ(d.exit_code, 0) << d.err;
   const std::string gcode = dir.file("toy.gcode");
-  const test::CommandResult r = test::run_command({kCli, "slice", "--slicer", slicer_flag, folder, "-o", gcode, "-q"});
+  const test::CommandResult r =
+      test::run_command({kCli, "slice", "--slicer", slicer_flag, folder, "-o", gcode, "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::vector<RegionFigures> regions =
-      measure_regions(gcode, read_design(folder), kind == SlicerKind::kCuraEngine ? std::optional<double>(1.75)
-                                                                                  : std::nullopt);
+      measure_regions(gcode, read_design(folder),
+                      kind == SlicerKind::kCuraEngine ? std::optional<double>(1.75) : std::nullopt);
   print_figures(slicer_flag, regions);
   check_regions(regions);
 }
-
 
 TEST_F(SliceCommand, DesignFolderHasBothFlavoursAndTheRegionsJson) {
   for (const char* f : {"toy.3mf", "toy.cura.3mf", "regions/regions.json"})
@@ -231,7 +241,8 @@ TEST_F(SliceCommand, DesignFolderHasBothFlavoursAndTheRegionsJson) {
   EXPECT_EQ(d["plate"]["objects"].size(), 2u);
   const json regions = json::parse(read_text(fs::path(folder()) / "regions/regions.json"));
   EXPECT_EQ(regions["regions"].size(), d["regions"].size());
-  for (const json& r : regions["regions"]) EXPECT_TRUE(fs::exists(fs::path(folder()) / r["file"].get<std::string>()));
+  for (const json& r : regions["regions"])
+    EXPECT_TRUE(fs::exists(fs::path(folder()) / r["file"].get<std::string>()));
   // The plate read back from the folder is the one written.
   auto plate = read_design_plate(folder());
   ASSERT_TRUE(plate.ok()) << plate.error().describe();
@@ -252,14 +263,17 @@ TEST_F(SliceCommand, CuraEnginePutsTheDesignedInfillInEachRegion) {
 // With the unmeasured (nominal) profile the regions still land where designed: the
 // dense region is far denser per volume than the sparse one.
 TEST_F(SliceCommand, NominalProfileDesignSlicesWithBothSlicers) {
-  for (const auto& [flag, present] : {std::pair{std::string("prusa-slicer"), have_program("prusa-slicer")},
-                                      std::pair{std::string("cura-engine"), have_program("CuraEngine")}}) {
+  for (const auto& [flag, present] :
+       {std::pair{std::string("prusa-slicer"), have_program("prusa-slicer")},
+        std::pair{std::string("cura-engine"), have_program("CuraEngine")}}) {
     if (!present) continue;
     const std::string gcode = dir_->file(flag + ".gcode");
-    const test::CommandResult r = test::run_command({kCli, "slice", "--slicer", flag, folder(), "-o", gcode, "-q"});
+    const test::CommandResult r =
+        test::run_command({kCli, "slice", "--slicer", flag, folder(), "-o", gcode, "-q"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const std::vector<RegionFigures> regions =
-        measure_regions(gcode, read_design(folder()), flag == "cura-engine" ? std::optional<double>(1.75) : std::nullopt);
+        measure_regions(gcode, read_design(folder()),
+                        flag == "cura-engine" ? std::optional<double>(1.75) : std::nullopt);
     print_figures(flag + ", nominal profile", regions);
     ASSERT_GE(regions.size(), 2u);
     EXPECT_GT(regions.back().infill_mm3 / regions.back().infill_volume_mm3,
@@ -268,13 +282,15 @@ TEST_F(SliceCommand, NominalProfileDesignSlicesWithBothSlicers) {
 }
 
 TEST_F(SliceCommand, MissingSlicerBinaryNamesThePackage) {
-  const test::CommandResult r = test::run_command(
-      {kCli, "slice", "--slicer", "prusa-slicer", folder(), "--program", "/nonexistent/prusa-slicer"});
+  const test::CommandResult r =
+      test::run_command({kCli, "slice", "--slicer", "prusa-slicer", folder(), "--program",
+                         "/nonexistent/prusa-slicer"});
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_NE(r.err.find("apt-get install"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("prusa-slicer"), std::string::npos) << r.err;
-  const test::CommandResult c = test::run_command({kCli, "slice", "--slicer", "cura-engine", folder(), "--program",
-                                                   "no-such-curaengine-binary"});
+  const test::CommandResult c =
+      test::run_command({kCli, "slice", "--slicer", "cura-engine", folder(), "--program",
+                         "no-such-curaengine-binary"});
   EXPECT_EQ(c.exit_code, 3);
   EXPECT_NE(c.err.find("cura-engine"), std::string::npos) << c.err;
 }
@@ -283,8 +299,9 @@ TEST_F(SliceCommand, FailingSlicerShowsItsStderr) {
   const std::string script = dir_->file("broken-slicer");
   write_text(script, "#!/bin/sh\necho 'error: this slicer is broken on purpose' >&2\nexit 4\n");
   ::chmod(script.c_str(), 0755);
-  const test::CommandResult r = test::run_command(
-      {kCli, "slice", "--slicer", "prusa-slicer", folder(), "--program", script, "-o", dir_->file("x.gcode")});
+  const test::CommandResult r =
+      test::run_command({kCli, "slice", "--slicer", "prusa-slicer", folder(), "--program", script,
+                         "-o", dir_->file("x.gcode")});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("broken on purpose"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("exit code 4"), std::string::npos) << r.err;
@@ -292,10 +309,12 @@ TEST_F(SliceCommand, FailingSlicerShowsItsStderr) {
 
 TEST_F(SliceCommand, NotADesignFolderIsAnInputError) {
   test::TempDir empty;
-  const test::CommandResult r = test::run_command({kCli, "slice", "--slicer", "cura-engine", empty.path()});
+  const test::CommandResult r =
+      test::run_command({kCli, "slice", "--slicer", "cura-engine", empty.path()});
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_NE(r.err.find("design.json"), std::string::npos) << r.err;
-  const test::CommandResult u = test::run_command({kCli, "slice", "--slicer", "simplify3d", folder()});
+  const test::CommandResult u =
+      test::run_command({kCli, "slice", "--slicer", "simplify3d", folder()});
   EXPECT_EQ(u.exit_code, 2);
 }
 

@@ -104,7 +104,8 @@ TEST(Slicer, PlateStandsBothPartsOnTheBedSideBySide) {
   EXPECT_TRUE(check_fits_bed(plate).ok());
   // The transform maps the toy frame to the plate: U's cut face corner.
   EXPECT_NEAR((u.toy_to_plate.apply(Vec3(-12, -12, test_fixture::kH)) - bu.min).norm(), 0.0, 1e-9);
-  EXPECT_NEAR((u.toy_to_plate.apply_inverse(bu.min) - Vec3(-12, -12, test_fixture::kH)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((u.toy_to_plate.apply_inverse(bu.min) - Vec3(-12, -12, test_fixture::kH)).norm(), 0.0,
+              1e-9);
   // L's flat top is on the bed and its vertex up: a proper rotation.
   EXPECT_NEAR(l.toy_to_plate.rotation.determinant(), 1.0, 1e-12);
   EXPECT_NEAR(l.toy_to_plate.apply(Vec3::Zero()).z(), test_fixture::kH, 1e-9);

@@ -2,16 +2,15 @@
 // Helpers shared by the slicer tests: unpacking our 3MF files, running programs, and
 // measuring G-code per region.
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <pugixml.hpp>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
-#include <pugixml.hpp>
 
 #include "threemf/zip_archive.h"
 
