@@ -83,7 +83,8 @@ void print_summary(const design::Design& d, const report::DesignInputs& in, cons
              c.shape_term, c.amplitude_term, d.rounds);
   for (const std::string& note : d.notes) fmt::print("  note          {}\n", note);
   fmt::print("  verdict       {}\n", c.rights_itself() ? "rights itself" : design::to_string(c.balance));
-  fmt::print("  files         {}/ (upper.stl, base.stl, toy.3mf, regions/, design.json)\n", folder.string());
+  fmt::print("  files         {}/ (upper.stl, base.stl, toy.3mf for PrusaSlicer/OrcaSlicer, toy.cura.3mf, regions/, "
+             "design.json)\n", folder.string());
 }
 
 // Issue 3: how the printed toy will behave, in numbers with units; the plots are in report.html.
