@@ -58,8 +58,12 @@ Result<print_model::DensityProfile> make_profile(std::vector<CalibrationPoint> p
       return make_error(ErrorCode::kInvalidArgument,
                         fmt::format("nominal {} % is outside (0, 100]", c.nominal_percent));
     if (c.nominal_percent <= p.points.back().first) continue;  // duplicates: first wins
-    p.points.emplace_back(c.nominal_percent, std::max(c.fraction, p.points.back().second));
+    // Strictly increasing, so that the profile inverts (nominal_for_fraction).
+    p.points.emplace_back(c.nominal_percent,
+                          std::min(1.0, std::max(c.fraction, p.points.back().second + 1e-4)));
   }
+  // Slicers print 100 % as solid infill: the fraction the shell model takes for solid.
+  if (p.points.back().first < 100.0) p.points.emplace_back(100.0, 1.0);
   return p;
 }
 

@@ -40,8 +40,9 @@ CalibrationPoint point_from_sparse(const CalibrationCube& cube, double nominal_p
 CalibrationPoint point_from_mass(const CalibrationCube& cube, double nominal_percent,
                                  double mass_g, double density_g_cm3);
 
-// The profile through the points, sorted, with (0, 0) added and the fractions made
-// non-decreasing (a later point below an earlier one takes the earlier value).
+// The profile through the points, sorted, with (0, 0) and (100 %, 1) added (slicers print
+// 100 % as solid infill) and the fractions made strictly increasing (a point at or below
+// the one before takes it plus 0.0001), so that the profile inverts.
 // Errors: kInvalidArgument with no points or a nominal % outside (0, 100].
 Result<print_model::DensityProfile> make_profile(std::vector<CalibrationPoint> points,
                                                  const std::string& slicer,
