@@ -23,7 +23,8 @@ struct KeyHash {
   std::size_t operator()(const Key& k) const {
     std::uint64_t h[3];
     std::memcpy(h, &k, sizeof h);
-    return static_cast<std::size_t>(h[0] * 0x9E3779B97F4A7C15ull ^ (h[1] + 0x7F4A7C15ull) * 0xBF58476D1CE4E5B9ull ^
+    return static_cast<std::size_t>(h[0] * 0x9E3779B97F4A7C15ull ^
+                                    (h[1] + 0x7F4A7C15ull) * 0xBF58476D1CE4E5B9ull ^
                                     h[2] * 0x94D049BB133111EBull);
   }
 };
@@ -44,7 +45,8 @@ ConvexHull convex_hull(const std::vector<Vec3>& points) {
   std::unordered_map<Key, std::uint32_t, KeyHash> index;
   index.reserve(points.size());
   for (std::size_t i = 0; i < points.size(); ++i)
-    index.try_emplace(Key{points[i].x(), points[i].y(), points[i].z()}, static_cast<std::uint32_t>(i));
+    index.try_emplace(Key{points[i].x(), points[i].y(), points[i].z()},
+                      static_cast<std::uint32_t>(i));
 
   std::unordered_map<std::uint32_t, std::uint32_t> local;  // surface-mesh vertex → hull vertex
   for (Mesh::Vertex_index v : sm.vertices()) {

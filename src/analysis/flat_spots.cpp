@@ -34,11 +34,13 @@ double stall_tilt_deg(const MeridianPolygon& p, double c) {
   return stall;
 }
 
-MeridianPolygon tessellated_meridian(const design::BaseShape& shape, const design::BaseTessellation& tess) {
+MeridianPolygon tessellated_meridian(const design::BaseShape& shape,
+                                     const design::BaseTessellation& tess) {
   // The rings of design::base_mesh (base_mesh.cpp): evenly spaced in slope angle.
   const double a = shape.a_per_mm, r = shape.radius_mm;
   const double rim_slope = std::atan(2 * a * r);
-  const int rings = std::max(8, static_cast<int>(std::ceil(rim_slope / (tess.max_facet_angle_deg * kDeg))));
+  const int rings =
+      std::max(8, static_cast<int>(std::ceil(rim_slope / (tess.max_facet_angle_deg * kDeg))));
   MeridianPolygon p{Vec2(0, 0)};
   for (int j = 1; j <= rings; ++j) {
     const double rho = j == rings ? r : std::tan(rim_slope * j / rings) / (2 * a);
@@ -62,7 +64,8 @@ MeridianPolygon layered_meridian(const design::BaseShape& shape, double t) {
   return p;
 }
 
-double max_facet_angle_deg(const mesh::TriangleMesh& m, const design::BaseShape& shape, double within_deg) {
+double max_facet_angle_deg(const mesh::TriangleMesh& m, const design::BaseShape& shape,
+                           double within_deg) {
   (void)shape;
   const double cos_within = std::cos(within_deg * kDeg);
   std::vector<Vec3> normal(m.triangles.size());
@@ -87,7 +90,8 @@ double max_facet_angle_deg(const mesh::TriangleMesh& m, const design::BaseShape&
 }
 
 FlatSpots analyse_flat_spots(const mesh::TriangleMesh& base_toy, const design::BaseShape& shape,
-                             const design::BaseTessellation& used, double c, double t, double limit_deg) {
+                             const design::BaseTessellation& used, double c, double t,
+                             double limit_deg) {
   assert(t > 0 && limit_deg > 0);
   FlatSpots f;
   const double R = design::righting_height_mm(shape);
@@ -97,8 +101,10 @@ FlatSpots analyse_flat_spots(const mesh::TriangleMesh& base_toy, const design::B
   f.facet_stall_deg = stall_tilt_deg(tessellated_meridian(shape, used), c);
   f.tessellation = used;
   // Finer rings until the exact stall is under the limit, with a little to spare.
-  for (int i = 0; i < 40 && stall_tilt_deg(tessellated_meridian(shape, f.tessellation), c) >= 0.9 * limit_deg &&
-                  f.tessellation.max_facet_angle_deg > 0.02;
+  for (int i = 0;
+       i < 40 &&
+       stall_tilt_deg(tessellated_meridian(shape, f.tessellation), c) >= 0.9 * limit_deg &&
+       f.tessellation.max_facet_angle_deg > 0.02;
        ++i)
     f.tessellation.max_facet_angle_deg *= 0.85;
   f.facets_ok = f.facet_stall_deg < limit_deg;

@@ -23,7 +23,8 @@ using MeridianPolygon = std::vector<Vec2>;
 double stall_tilt_deg(const MeridianPolygon& corners, double cm_height_mm);
 
 // The meridian of base_mesh(shape, …, tessellation): the rings' radii.
-MeridianPolygon tessellated_meridian(const design::BaseShape& shape, const design::BaseTessellation& tessellation);
+MeridianPolygon tessellated_meridian(const design::BaseShape& shape,
+                                     const design::BaseTessellation& tessellation);
 
 // The printed staircase's convex outline: layer k (k = 1, 2, …, toy frame z from (k−1)t to
 // kt) has the radius √(kt/a), so the tip is a flat of radius √(t/a).
@@ -35,14 +36,14 @@ double max_facet_angle_deg(const mesh::TriangleMesh& base_toy, const design::Bas
                            double within_deg = 3.0);
 
 struct FlatSpots {
-  double facet_angle_deg = 0.0;            // of the base mesh near its vertex
-  double facet_stall_estimate_deg = 0.0;   // facet angle × R / (2|R − c_M|)
-  double facet_stall_deg = 0.0;            // exact, on the tessellated meridian
+  double facet_angle_deg = 0.0;           // of the base mesh near its vertex
+  double facet_stall_estimate_deg = 0.0;  // facet angle × R / (2|R − c_M|)
+  double facet_stall_deg = 0.0;           // exact, on the tessellated meridian
   double layer_height_mm = 0.0;
-  double layer_flat_radius_mm = 0.0;       // √(t/a)
-  double layer_facet_angle_deg = 0.0;      // between the tip flat and the first terrace chord
+  double layer_flat_radius_mm = 0.0;   // √(t/a)
+  double layer_facet_angle_deg = 0.0;  // between the tip flat and the first terrace chord
   double layer_stall_estimate_deg = 0.0;
-  double layer_stall_deg = 0.0;            // exact, on the staircase outline
+  double layer_stall_deg = 0.0;  // exact, on the staircase outline
   double limit_deg = 1.0;
   // The largest 2a·c_M at which the printed staircase stalls under the limit (0 if none).
   double layer_margin_needed = 0.0;
@@ -54,7 +55,7 @@ struct FlatSpots {
 
 // Precondition: shape valid, layer_height_mm > 0, limit_deg > 0.
 FlatSpots analyse_flat_spots(const mesh::TriangleMesh& base_toy, const design::BaseShape& shape,
-                             const design::BaseTessellation& used, double cm_height_mm, double layer_height_mm,
-                             double limit_deg = 1.0);
+                             const design::BaseTessellation& used, double cm_height_mm,
+                             double layer_height_mm, double limit_deg = 1.0);
 
 }  // namespace rolypoly::analysis

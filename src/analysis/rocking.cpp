@@ -14,7 +14,8 @@ constexpr double kDeg = M_PI / 180.0;
 // h, h′, h″ over θ ∈ [−π, π), periodic, tabulated and linearly interpolated.
 class Profile {
  public:
-  Profile(const ToyModel& model, const ConvexHull& hull, double azimuth_rad, double step_rad, double sigma_rad) {
+  Profile(const ToyModel& model, const ConvexHull& hull, double azimuth_rad, double step_rad,
+          double sigma_rad) {
     n_ = static_cast<int>(std::lround(2 * M_PI / step_rad));
     step_ = 2 * M_PI / n_;
     std::vector<double> raw(n_);
@@ -23,7 +24,8 @@ class Profile {
       const double theta = -M_PI + k * step_;
       const double tilt = std::abs(theta);
       const double az = theta >= 0 ? azimuth_rad : azimuth_rad + M_PI;
-      const Support s = support(hull, down_direction(tilt, az), model.whole.center_of_mass_mm, hint);
+      const Support s =
+          support(hull, down_direction(tilt, az), model.whole.center_of_mass_mm, hint);
       hint = s.vertex;
       raw[k] = s.value;
     }
@@ -33,7 +35,8 @@ class Profile {
       const int half = static_cast<int>(std::ceil(3 * sigma_rad / step_));
       std::vector<double> w(2 * half + 1);
       double sum = 0;
-      for (int i = -half; i <= half; ++i) sum += w[i + half] = std::exp(-0.5 * std::pow(i * step_ / sigma_rad, 2));
+      for (int i = -half; i <= half; ++i)
+        sum += w[i + half] = std::exp(-0.5 * std::pow(i * step_ / sigma_rad, 2));
       for (double& x : w) x /= sum;
       for (int k = 0; k < n_; ++k) {
         double v = 0;
@@ -57,16 +60,20 @@ class Profile {
     const double fl = std::floor(u);
     const double f = u - fl;
     const int k0 = wrap(static_cast<long>(fl)), k1 = wrap(k0 + 1);
-    return {h_[k0] + f * (h_[k1] - h_[k0]), d1_[k0] + f * (d1_[k1] - d1_[k0]), d2_[k0] + f * (d2_[k1] - d2_[k0])};
+    return {h_[k0] + f * (h_[k1] - h_[k0]), d1_[k0] + f * (d1_[k1] - d1_[k0]),
+            d2_[k0] + f * (d2_[k1] - d2_[k0])};
   }
   // Nearest local minimum to θ = 0 of the smoothed table (its rest position).
   double rest_near_upright() const {
     int k = wrap(n_ / 2);
     for (int it = 0; it < n_; ++it) {
       const int l = wrap(k - 1), r = wrap(k + 1);
-      if (h_[l] < h_[k] && h_[l] <= h_[r]) k = l;
-      else if (h_[r] < h_[k]) k = r;
-      else break;
+      if (h_[l] < h_[k] && h_[l] <= h_[r])
+        k = l;
+      else if (h_[r] < h_[k])
+        k = r;
+      else
+        break;
     }
     // Parabolic refinement through the three table points.
     const double hl = h_[wrap(k - 1)], h0 = h_[k], hr = h_[wrap(k + 1)];

@@ -21,7 +21,8 @@ class Meridian {
       : model_(model), hull_(hull), azimuth_rad_(azimuth_rad), hint_(start) {}
 
   double height(double tilt_rad) {
-    const Support s = support(hull_, down_direction(tilt_rad, azimuth_rad_), model_.whole.center_of_mass_mm, hint_);
+    const Support s = support(hull_, down_direction(tilt_rad, azimuth_rad_),
+                              model_.whole.center_of_mass_mm, hint_);
     hint_ = s.vertex;
     return s.value;
   }
@@ -39,8 +40,8 @@ class Meridian {
   std::uint32_t hint_;
 };
 
-TiltCurve analyse_meridian(const ToyModel& model, const ConvexHull& hull, double azimuth_deg, double step_deg,
-                           std::uint32_t bottom_vertex) {
+TiltCurve analyse_meridian(const ToyModel& model, const ConvexHull& hull, double azimuth_deg,
+                           double step_deg, std::uint32_t bottom_vertex) {
   TiltCurve c;
   c.azimuth_deg = azimuth_deg;
   const int n = static_cast<int>(std::lround(180.0 / step_deg));
@@ -124,12 +125,15 @@ Vec2 descend_from_upright(const std::function<double(const Vec2&)>& f, double in
     if (vr < v[best]) {
       const Vec2 xe = centre + 2.0 * (centre - x[worst]);
       const double ve = f(xe);
-      if (ve < vr) x[worst] = xe, v[worst] = ve;
-      else x[worst] = xr, v[worst] = vr;
+      if (ve < vr)
+        x[worst] = xe, v[worst] = ve;
+      else
+        x[worst] = xr, v[worst] = vr;
     } else if (vr < v[mid]) {
       x[worst] = xr, v[worst] = vr;
     } else {
-      const Vec2 xc = vr < v[worst] ? Vec2(centre + 0.5 * (xr - centre)) : Vec2(centre + 0.5 * (x[worst] - centre));
+      const Vec2 xc = vr < v[worst] ? Vec2(centre + 0.5 * (xr - centre))
+                                    : Vec2(centre + 0.5 * (x[worst] - centre));
       const double vc = f(xc);
       if (vc < std::min(vr, v[worst])) {
         x[worst] = xc, v[worst] = vc;
@@ -151,7 +155,8 @@ Vec3 down_direction(double tilt_rad, double azimuth_rad) {
   return {s * std::cos(azimuth_rad), s * std::sin(azimuth_rad), -std::cos(tilt_rad)};
 }
 
-TiltAnalysis analyse_tilt(const ToyModel& model, const ConvexHull& hull, const TiltSettings& settings) {
+TiltAnalysis analyse_tilt(const ToyModel& model, const ConvexHull& hull,
+                          const TiltSettings& settings) {
   assert(!hull.empty() && model.whole.mass_g > 0);
   TiltAnalysis a;
   a.tilt_step_deg = settings.tilt_step_deg;
@@ -163,8 +168,8 @@ TiltAnalysis analyse_tilt(const ToyModel& model, const ConvexHull& hull, const T
   const int meridians = static_cast<int>(std::lround(360.0 / settings.azimuth_step_deg));
   a.curves.reserve(meridians);
   for (int i = 0; i < meridians; ++i)
-    a.curves.push_back(analyse_meridian(model, hull, i * settings.azimuth_step_deg, settings.tilt_step_deg,
-                                        bottom.vertex));
+    a.curves.push_back(analyse_meridian(model, hull, i * settings.azimuth_step_deg,
+                                        settings.tilt_step_deg, bottom.vertex));
   for (const TiltCurve& c : a.curves) {
     if (c.righting_tilt_deg < a.min_righting_tilt_deg || &c == &a.curves.front()) {
       a.min_righting_tilt_deg = c.righting_tilt_deg;

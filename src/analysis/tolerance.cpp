@@ -1,10 +1,10 @@
 #include "analysis/tolerance.h"
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <cmath>
 #include <random>
-
-#include <fmt/core.h>
 
 namespace rolypoly::analysis {
 namespace {
@@ -77,8 +77,9 @@ Judged judge(const ToleranceModel& m, const ToleranceSettings& s, const Sample& 
   fu += mu * Vec3(glue.x(), glue.y(), lift);
   const double peg_mass = m.base_mass_g - rho * m.base_solid_volume_mm3;
   double ml = m.base_mass_g + rho * (paraboloid_volume(a, r) - paraboloid_volume(a0, r0));
-  Vec3 fl = m.base_first_g_mm + Vec3(0, 0, rho * (paraboloid_first_z(a, r) - paraboloid_first_z(a0, r0)) +
-                                                peg_mass * lift);
+  Vec3 fl =
+      m.base_first_g_mm +
+      Vec3(0, 0, rho * (paraboloid_first_z(a, r) - paraboloid_first_z(a0, r0)) + peg_mass * lift);
   if (sources & kDensity) {
     mu *= 1 + x.density_u, fu *= 1 + x.density_u;
     ml *= 1 + x.density_l, fl *= 1 + x.density_l;
@@ -93,8 +94,9 @@ Judged judge(const ToleranceModel& m, const ToleranceSettings& s, const Sample& 
   return j;
 }
 
-ToleranceOutcome outcome(const ToleranceModel& m, const ToleranceSettings& s, const std::vector<Sample>& samples,
-                         unsigned sources, double drop_mm, double glue_scale, std::vector<double>* leans = nullptr) {
+ToleranceOutcome outcome(const ToleranceModel& m, const ToleranceSettings& s,
+                         const std::vector<Sample>& samples, unsigned sources, double drop_mm,
+                         double glue_scale, std::vector<double>* leans = nullptr) {
   ToleranceOutcome o;
   std::vector<double> stable_leans;
   int rights = 0;
@@ -111,7 +113,8 @@ ToleranceOutcome outcome(const ToleranceModel& m, const ToleranceSettings& s, co
     for (double l : stable_leans) sum += l;
     o.mean_lean_deg = sum / stable_leans.size();
     std::sort(stable_leans.begin(), stable_leans.end());
-    o.p95_lean_deg = stable_leans[std::min(stable_leans.size() - 1, static_cast<std::size_t>(0.95 * stable_leans.size()))];
+    o.p95_lean_deg = stable_leans[std::min(stable_leans.size() - 1,
+                                           static_cast<std::size_t>(0.95 * stable_leans.size()))];
     o.max_lean_deg = stable_leans.back();
   }
   return o;
@@ -134,7 +137,8 @@ ToleranceModel tolerance_model(const design::Design& d) {
     if (level.cells.empty()) continue;
     const double volume = level.infill_volume_mm3 / level.cells.size();
     for (std::size_t c : level.cells)
-      m.cells.push_back({d.grid.cell_center(c), m.density_g_mm3 * level.fraction * volume, static_cast<int>(l)});
+      m.cells.push_back(
+          {d.grid.cell_center(c), m.density_g_mm3 * level.fraction * volume, static_cast<int>(l)});
   }
   return m;
 }
@@ -162,19 +166,22 @@ ToleranceResult analyse_tolerance(const ToleranceModel& m, const ToleranceSettin
   r.density_only = outcome(m, s, samples, kDensity, 0.0, 1.0);
   r.glue_only = outcome(m, s, samples, kGlue, 0.0, 1.0);
   r.base_only = outcome(m, s, samples, kBase, 0.0, 1.0);
-  const Sample nominal{std::vector<double>(std::max(1, m.levels), 0.0), std::vector<double>(m.cells.size(), 0.0)};
+  const Sample nominal{std::vector<double>(std::max(1, m.levels), 0.0),
+                       std::vector<double>(m.cells.size(), 0.0)};
   r.nominal_lean_deg = judge(m, s, nominal, 0, 0.0, 1.0).lean_deg;
   r.flagged = r.all.probability < s.required_probability;
   if (!r.flagged) return r;
 
   // What would raise it: a lower centre of mass (a larger margin), or a truer glue joint.
-  const double c = ((m.upper_first_g_mm + m.base_first_g_mm) / (m.upper_mass_g + m.base_mass_g)).z();
+  const double c =
+      ((m.upper_first_g_mm + m.base_first_g_mm) / (m.upper_mass_g + m.base_mass_g)).z();
   const double a = m.base.a_per_mm;
   if (outcome(m, s, samples, kAll, c, 1.0).probability >= s.required_probability) {
     double lo = 0, hi = c;
     for (int i = 0; i < 40; ++i) {
       const double mid = 0.5 * (lo + hi);
-      (outcome(m, s, samples, kAll, mid, 1.0).probability >= s.required_probability ? hi : lo) = mid;
+      (outcome(m, s, samples, kAll, mid, 1.0).probability >= s.required_probability ? hi : lo) =
+          mid;
     }
     r.margin_needed = 2 * a * (c - hi);
   }
@@ -182,7 +189,8 @@ ToleranceResult analyse_tolerance(const ToleranceModel& m, const ToleranceSettin
     double lo = 0, hi = 1;
     for (int i = 0; i < 30; ++i) {
       const double mid = 0.5 * (lo + hi);
-      (outcome(m, s, samples, kAll, 0.0, mid).probability >= s.required_probability ? lo : hi) = mid;
+      (outcome(m, s, samples, kAll, 0.0, mid).probability >= s.required_probability ? lo : hi) =
+          mid;
     }
     r.glue_offset_needed_mm = lo * s.glue_offset_mm;
   }
@@ -196,11 +204,13 @@ ToleranceResult analyse_tolerance(const ToleranceModel& m, const ToleranceSettin
                            {"base shape", r.base_only.probability}};
   const Named worst = *std::min_element(std::begin(sources), std::end(sources),
                                         [](const Named& x, const Named& y) { return x.p < y.p; });
-  r.advice = fmt::format("{:.1f} % < {:.0f} %; the {} matters most ({:.1f} % with it alone)", 100 * r.all.probability,
-                         100 * s.required_probability, worst.name, 100 * worst.p);
+  r.advice =
+      fmt::format("{:.1f} % < {:.0f} %; the {} matters most ({:.1f} % with it alone)",
+                  100 * r.all.probability, 100 * s.required_probability, worst.name, 100 * worst.p);
   if (r.margin_needed > 0)
-    r.advice += fmt::format("; a margin 2a·c_M ≤ {:.3f} (--margin {:.2f}) would reach {:.0f} %", r.margin_needed,
-                            std::floor(r.margin_needed * 100) / 100, 100 * s.required_probability);
+    r.advice += fmt::format("; a margin 2a·c_M ≤ {:.3f} (--margin {:.2f}) would reach {:.0f} %",
+                            r.margin_needed, std::floor(r.margin_needed * 100) / 100,
+                            100 * s.required_probability);
   if (r.glue_offset_needed_mm > 0)
     r.advice += fmt::format("; so would gluing U within {:.2f} mm of the axis (the peg and socket)",
                             r.glue_offset_needed_mm);

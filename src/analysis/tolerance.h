@@ -16,7 +16,7 @@ namespace rolypoly::analysis {
 
 struct ToleranceSettings {
   int samples = 1000;
-  std::uint64_t seed = 3;              // fixed: the same design gives the same figures
+  std::uint64_t seed = 3;  // fixed: the same design gives the same figures
   // All uniform in ±value.
   double infill_level_error = 0.03;    // relative error of each density level's real fraction
   double infill_cell_error = 0.03;     // and of each region on top (uneven extrusion)
@@ -36,7 +36,7 @@ struct ToleranceModel {
   Vec3 upper_first_g_mm = Vec3::Zero();  // ∫ p dm of U (toy frame)
   double base_mass_g = 0.0;
   Vec3 base_first_g_mm = Vec3::Zero();
-  double base_solid_volume_mm3 = 0.0;    // of the paraboloid in closed form (the rest is the peg)
+  double base_solid_volume_mm3 = 0.0;  // of the paraboloid in closed form (the rest is the peg)
   double density_g_mm3 = 0.0;
   struct Cell {
     Vec3 centre_mm;
@@ -53,11 +53,11 @@ struct ToleranceModel {
 ToleranceModel tolerance_model(const design::Design& design);
 
 struct ToleranceOutcome {
-  double probability = 0.0;      // that it rights itself
-  double mean_lean_deg = 0.0;    // over the samples that stay upright-stable
+  double probability = 0.0;    // that it rights itself
+  double mean_lean_deg = 0.0;  // over the samples that stay upright-stable
   double p95_lean_deg = 0.0;
   double max_lean_deg = 0.0;
-  int stable = 0;                // c_M below 1/(2a)
+  int stable = 0;  // c_M below 1/(2a)
 };
 
 struct ToleranceResult {
@@ -68,12 +68,13 @@ struct ToleranceResult {
   ToleranceOutcome infill_only, density_only, glue_only, base_only;
   std::vector<double> lean_deg;  // per sample (90 where it does not stay upright-stable)
   double nominal_lean_deg = 0.0;
-  bool flagged = false;          // probability < required
-  double margin_needed = 0.0;    // 2a·c_M that would reach the required probability (0: none)
+  bool flagged = false;        // probability < required
+  double margin_needed = 0.0;  // 2a·c_M that would reach the required probability (0: none)
   double glue_offset_needed_mm = 0.0;  // glue accuracy that would, with the rest as is
-  std::string advice;            // what would raise the probability, when flagged
+  std::string advice;                  // what would raise the probability, when flagged
 };
 
-ToleranceResult analyse_tolerance(const ToleranceModel& model, const ToleranceSettings& settings = {});
+ToleranceResult analyse_tolerance(const ToleranceModel& model,
+                                  const ToleranceSettings& settings = {});
 
 }  // namespace rolypoly::analysis

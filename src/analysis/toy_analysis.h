@@ -18,7 +18,7 @@ namespace rolypoly::analysis {
 
 struct AnalysisSettings {
   TiltSettings tilt;
-  RockingSettings rocking;      // azimuth and push are chosen from the tilt analysis when
+  RockingSettings rocking;               // azimuth and push are chosen from the tilt analysis when
   bool rocking_on_worst_azimuth = true;  // this is set: the meridian it rights itself least on
   ToleranceSettings tolerance;
   double stall_limit_deg = 1.0;
@@ -35,14 +35,14 @@ struct ToyAnalysis {
 
 // Precondition: design from design::design_toy (meshes, check), layer height > 0.
 ToyAnalysis analyse_toy(const design::Design& design, const design::DesignSettings& settings,
-                        const design::BaseTessellation& tessellation, const AnalysisSettings& analysis = {});
+                        const design::BaseTessellation& tessellation,
+                        const AnalysisSettings& analysis = {});
 
 // Re-meshes the base with facets fine enough that they stall the toy under limit_deg, and
 // re-verifies the toy on the new mesh. Returns the tessellation used (the given one when it
 // already suffices) and adds a note to the design when it changed something.
-Result<design::BaseTessellation> refine_base_for_flat_spots(design::Design& design,
-                                                            const design::DesignSettings& settings,
-                                                            const design::BaseTessellation& tessellation = {},
-                                                            double limit_deg = 1.0);
+Result<design::BaseTessellation> refine_base_for_flat_spots(
+    design::Design& design, const design::DesignSettings& settings,
+    const design::BaseTessellation& tessellation = {}, double limit_deg = 1.0);
 
 }  // namespace rolypoly::analysis

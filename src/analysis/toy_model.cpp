@@ -4,9 +4,12 @@ namespace rolypoly::analysis {
 
 const char* to_string(ContactPart part) {
   switch (part) {
-    case ContactPart::kBase: return "base";
-    case ContactPart::kRim: return "rim";
-    case ContactPart::kUpper: return "upper part";
+    case ContactPart::kBase:
+      return "base";
+    case ContactPart::kRim:
+      return "rim";
+    case ContactPart::kUpper:
+      return "upper part";
   }
   return "?";
 }

@@ -24,9 +24,9 @@ const char* to_string(ContactPart part);
 
 struct ToyModel {
   design::BaseShape base;
-  std::vector<Vec3> points;        // toy frame, mm
-  std::vector<ContactPart> part;   // per point
-  mass::MassProperties whole;      // g, mm, g·mm² about the centre of mass
+  std::vector<Vec3> points;       // toy frame, mm
+  std::vector<ContactPart> part;  // per point
+  mass::MassProperties whole;     // g, mm, g·mm² about the centre of mass
 };
 
 // The base's points: dome vertices are kBase, those on the rim circle kRim; the flat top

@@ -21,7 +21,8 @@ struct ToyReport {
 };
 
 // `title`: what the page is about (the mesh file's name).
-ToyReport toy_report(const design::Design& design, const analysis::ToyAnalysis& analysis, const std::string& title);
+ToyReport toy_report(const design::Design& design, const analysis::ToyAnalysis& analysis,
+                     const std::string& title);
 
 // Writes report.html and the SVG plots into `folder` (created if missing), each file
 // complete or not at all.

@@ -14,13 +14,14 @@ TEST(AnalysisCli, DesignWritesTheReportAndPrintsItsFiguresWithUnits) {
   test::TempDir dir;
   const std::string out = dir.file("spot_toy");
   const fs::path example = fs::path(ROLYPOLY_SOURCE_DIR) / "examples" / "spot.stl";
-  const test::CommandResult r =
-      test::run_command({ROLYPOLY_CLI_PATH, "design", example.string(), "--up", "+y", "--height", "80", "-o", out});
+  const test::CommandResult r = test::run_command(
+      {ROLYPOLY_CLI_PATH, "design", example.string(), "--up", "+y", "--height", "80", "-o", out});
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
-  for (const char* f : {"report.html", "tilt.svg", "tilt_polar.svg", "rocking.svg", "section.svg", "tolerance.svg"})
+  for (const char* f :
+       {"report.html", "tilt.svg", "tilt_polar.svg", "rocking.svg", "section.svg", "tolerance.svg"})
     EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
-  for (const char* s : {"rights itself from up to", "° (worst azimuth", " mJ", "period", " s (formula", "% of 1000",
-                        "expected lean", "report.html"})
+  for (const char* s : {"rights itself from up to", "° (worst azimuth", " mJ", "period",
+                        " s (formula", "% of 1000", "expected lean", "report.html"})
     EXPECT_NE(r.out.find(s), std::string::npos) << s << "\n" << r.out;
   // The base is meshed finely enough that its facets stall the toy under 1°.
   EXPECT_NE(r.out.find("so that its facets stall the toy at most"), std::string::npos) << r.out;

@@ -13,12 +13,14 @@ namespace rolypoly::analysis::test_fixtures {
 inline constexpr double kPla_g_cm3 = 1.24;
 
 // A finely tessellated bare base: its facets stall the toy by hundredths of a degree.
-inline mesh::TriangleMesh fine_base(const design::BaseShape& shape, double facet_deg = 0.05, int slices = 180) {
+inline mesh::TriangleMesh fine_base(const design::BaseShape& shape, double facet_deg = 0.05,
+                                    int slices = 180) {
   return *design::base_mesh(shape, std::nullopt, design::BaseTessellation{facet_deg, slices});
 }
 
 // Solid PLA paraboloid alone.
-inline ToyModel bare_base(const design::BaseShape& shape, double facet_deg = 0.05, int slices = 180) {
+inline ToyModel bare_base(const design::BaseShape& shape, double facet_deg = 0.05,
+                          int slices = 180) {
   ToyModel m;
   m.base = shape;
   const mesh::TriangleMesh base = fine_base(shape, facet_deg, slices);
@@ -42,7 +44,8 @@ inline ToyModel base_with_cylinder(const design::BaseShape& shape, double ru, do
   const mesh::TriangleMesh upper = test::cylinder_mesh(ru, h, h + hu, 256);
   add_base_points(m, base);
   add_upper_points(m, upper);
-  m.whole = mass::mass_properties(mass::solid_moments(base) + mass::solid_moments(upper), kPla_g_cm3);
+  m.whole =
+      mass::mass_properties(mass::solid_moments(base) + mass::solid_moments(upper), kPla_g_cm3);
   return m;
 }
 

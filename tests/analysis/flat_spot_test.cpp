@@ -1,9 +1,8 @@
-#include "analysis/flat_spots.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "analysis/flat_spots.h"
 #include "analysis_fixtures.h"
 
 namespace rolypoly::analysis {
@@ -38,7 +37,8 @@ TEST(FlatSpot, FinerTessellationKeepsTheStallUnderOneDegree) {
   const design::BaseShape shape{0.03, 20.0};
   const double c = 0.95 / (2 * shape.a_per_mm);
   const design::BaseTessellation coarse;  // 0.25°: stalls about 2.5° at this margin
-  const FlatSpots f = analyse_flat_spots(fine_base(shape, coarse.max_facet_angle_deg, 360), shape, coarse, c, 0.2);
+  const FlatSpots f =
+      analyse_flat_spots(fine_base(shape, coarse.max_facet_angle_deg, 360), shape, coarse, c, 0.2);
   EXPECT_FALSE(f.facets_ok);
   EXPECT_GT(f.facet_stall_deg, 1.0);
   EXPECT_NEAR(f.facet_angle_deg, 0.25, 0.02);

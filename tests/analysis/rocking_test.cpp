@@ -25,7 +25,8 @@ TEST(Rocking, SmallSwingPeriodIsThePendulumFormulaWithin2Percent) {
   const Rocking r = simulate_rocking(m, hull, s);
   ASSERT_GT(r.formula_period_s, 0.0);
   ASSERT_GT(r.period_s, 0.0);
-  EXPECT_NEAR(r.period_s / r.formula_period_s, 1.0, 0.02) << r.period_s << " s vs " << r.formula_period_s << " s";
+  EXPECT_NEAR(r.period_s / r.formula_period_s, 1.0, 0.02)
+      << r.period_s << " s vs " << r.formula_period_s << " s";
   EXPECT_NEAR(r.linear_period_s / r.formula_period_s, 1.0, 0.02);
   EXPECT_NEAR(r.max_tilt_deg, 2.0, 0.1);
   EXPECT_FALSE(r.fell_over);

@@ -44,7 +44,8 @@ TEST(Tilt, BareParaboloidIsUprightStableIffItsCentreOfMassIsBelowOneOverTwoA) {
     if (ratio > 1) {
       const double expected = std::atan(std::sqrt(4 * shape.a_per_mm * ratio * R - 2)) / kDeg;
       EXPECT_NEAR(t.rest_tilt_deg, expected, 0.1) << ratio;
-      for (const TiltCurve& c : t.curves) EXPECT_NEAR(c.rest_tilt_deg, expected, 0.1) << c.azimuth_deg;
+      for (const TiltCurve& c : t.curves)
+        EXPECT_NEAR(c.rest_tilt_deg, expected, 0.1) << c.azimuth_deg;
     }
   }
 }
@@ -75,7 +76,8 @@ TEST(Tilt, ContactLeavesTheBareBaseAtTheRimAtAtan2ar) {
 }
 
 TEST(Tilt, BareBaseRightsItselfFromUpTo180DegreesMinusAtan3OverAr) {
-  for (const design::BaseShape shape : {design::BaseShape{0.03, 20.0}, design::BaseShape{0.0292, 25.0}}) {
+  for (const design::BaseShape shape :
+       {design::BaseShape{0.03, 20.0}, design::BaseShape{0.0292, 25.0}}) {
     const TiltAnalysis t = tilt_of(bare_base(shape), 5.0);
     const double ar = shape.a_per_mm * shape.radius_mm;
     const double expected = 180.0 - std::atan(3 / ar) / kDeg;
@@ -87,7 +89,8 @@ TEST(Tilt, BareBaseRightsItselfFromUpTo180DegreesMinusAtan3OverAr) {
     // The barrier is the lift of the centre of mass from upright to the pivot on the rim.
     const double c0 = 2.0 / 3.0 * shape.height_mm();
     const double theta = expected * kDeg;
-    const double top = shape.radius_mm * std::sin(theta) - (shape.height_mm() - c0) * std::cos(theta);
+    const double top =
+        shape.radius_mm * std::sin(theta) - (shape.height_mm() - c0) * std::cos(theta);
     EXPECT_NEAR(t.curves[0].barrier_mm, top - c0, 1e-3);
   }
 }

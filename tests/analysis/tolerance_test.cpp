@@ -19,11 +19,13 @@ ToleranceModel model_with_cm_ratio(double ratio) {
   m.base_first_g_mm = Vec3(0, 0, m.base_mass_g * 2.0 / 3.0 * 12.0);
   const double R = 1 / (2 * 0.03);
   m.upper_mass_g = 40.0;
-  const double cu = (ratio * R * (m.upper_mass_g + m.base_mass_g) - m.base_first_g_mm.z()) / m.upper_mass_g;
+  const double cu =
+      (ratio * R * (m.upper_mass_g + m.base_mass_g) - m.base_first_g_mm.z()) / m.upper_mass_g;
   m.upper_first_g_mm = Vec3(0, 0, m.upper_mass_g * cu);
   m.levels = 2;
   for (int i = 0; i < 8; ++i)
-    m.cells.push_back({Vec3(5 * std::cos(i), 5 * std::sin(i), cu + (i < 4 ? -3 : 3)), 2.0, i < 4 ? 1 : 0});
+    m.cells.push_back(
+        {Vec3(5 * std::cos(i), 5 * std::sin(i), cu + (i < 4 ? -3 : 3)), 2.0, i < 4 ? 1 : 0});
   return m;
 }
 

@@ -30,7 +30,8 @@ const design::Design& cylinder_design() {
 }
 
 const analysis::ToyAnalysis& cylinder_analysis() {
-  static const analysis::ToyAnalysis a = analysis::analyse_toy(cylinder_design(), test::pla_settings(), {});
+  static const analysis::ToyAnalysis a =
+      analysis::analyse_toy(cylinder_design(), test::pla_settings(), {});
   return a;
 }
 
@@ -48,16 +49,19 @@ TEST(ToyReport, PageIsSelfContainedWithEveryPlotAndUnits) {
     EXPECT_NE(svg.find("<svg"), std::string::npos) << name;
     EXPECT_NE(r.html.find(svg.substr(0, 200)), std::string::npos) << name << " is inlined";
   }
-  for (const char* unit : {" g", " mm", "°", " mJ", " s", " %", "g·mm²"}) EXPECT_NE(r.html.find(unit), std::string::npos) << unit;
+  for (const char* unit : {" g", " mm", "°", " mJ", " s", " %", "g·mm²"})
+    EXPECT_NE(r.html.find(unit), std::string::npos) << unit;
   // Nothing is fetched: no external scripts, styles or images.
-  for (const char* ref : {"src=\"http", "href=\"http", "<link", "src=\"//"}) EXPECT_EQ(r.html.find(ref), std::string::npos) << ref;
+  for (const char* ref : {"src=\"http", "href=\"http", "<link", "src=\"//"})
+    EXPECT_EQ(r.html.find(ref), std::string::npos) << ref;
   EXPECT_NE(r.html.find("id=\"view3d\""), std::string::npos);
 }
 
 TEST(ToyReport, WritesTheReportAndPlotsIntoTheFolder) {
   test::TempDir dir;
   ASSERT_TRUE(write_toy_report(cylinder_design(), cylinder_analysis(), "cylinder.stl", dir.path()));
-  for (const char* f : {"report.html", "tilt.svg", "tilt_polar.svg", "rocking.svg", "section.svg", "tolerance.svg"})
+  for (const char* f :
+       {"report.html", "tilt.svg", "tilt_polar.svg", "rocking.svg", "section.svg", "tolerance.svg"})
     EXPECT_TRUE(fs::exists(fs::path(dir.path()) / f)) << f;
 }
 
@@ -68,8 +72,15 @@ std::string chromium() {
 }
 
 std::vector<std::string> chromium_args(const std::string& exe, const std::string& profile) {
-  return {exe, "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-          "--disable-component-update", "--disable-sync", "--no-first-run", "--user-data-dir=" + profile,
+  return {exe,
+          "--headless",
+          "--no-sandbox",
+          "--disable-gpu",
+          "--disable-background-networking",
+          "--disable-component-update",
+          "--disable-sync",
+          "--no-first-run",
+          "--user-data-dir=" + profile,
           "--window-size=1200,900"};
 }
 
@@ -109,7 +120,8 @@ TEST(AnalysisOfADesign, RefinedBaseStallsUnderOneDegreeAndIsReverified) {
   EXPECT_LT(analysis::stall_tilt_deg(analysis::tessellated_meridian(d.base, *t), c), 1.0);
   const analysis::FlatSpots f = analysis::analyse_flat_spots(d.base_toy, d.base, *t, c, 0.2);
   EXPECT_TRUE(f.facets_ok) << f.facet_stall_deg;
-  EXPECT_NEAR(d.check.whole.mass_g, cylinder_design().check.whole.mass_g, 1e-3 * d.check.whole.mass_g);
+  EXPECT_NEAR(d.check.whole.mass_g, cylinder_design().check.whole.mass_g,
+              1e-3 * d.check.whole.mass_g);
   EXPECT_TRUE(d.check.rights_itself());
 }
 
@@ -132,7 +144,8 @@ TEST(AnalysisOfADesign, UpperPartOverhangingTheRimReportsTheReducedSwing) {
   mesh::TriangleMesh toy = stem;
   const auto offset = static_cast<std::uint32_t>(toy.vertices.size());
   toy.vertices.insert(toy.vertices.end(), disc.vertices.begin(), disc.vertices.end());
-  for (mesh::Triangle t : disc.triangles) toy.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  for (mesh::Triangle t : disc.triangles)
+    toy.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
   Result<design::PreparedUpper> upper = design::prepare_upper(toy, {});
   ASSERT_TRUE(upper) << upper.error().describe();
   Result<design::Design> d = design::design_toy(*upper, test::pla_settings());
@@ -141,7 +154,8 @@ TEST(AnalysisOfADesign, UpperPartOverhangingTheRimReportsTheReducedSwing) {
   EXPECT_EQ(a.tilt.min_leaves_base_to, analysis::ContactPart::kUpper);
   EXPECT_LT(a.tilt.min_leaves_base_deg, d->check.amplitude_deg - 1.0);
   bool warned = false;
-  for (const std::string& w : a.warnings) warned |= w.find("upper part touches") != std::string::npos;
+  for (const std::string& w : a.warnings)
+    warned |= w.find("upper part touches") != std::string::npos;
   EXPECT_TRUE(warned);
 }
 

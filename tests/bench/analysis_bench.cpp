@@ -14,7 +14,8 @@
 namespace rolypoly {
 namespace {
 
-const std::filesystem::path kBunny = std::filesystem::path(ROLYPOLY_SHARED_MESHES_DIR) / "bunny_576k.stl";
+const std::filesystem::path kBunny =
+    std::filesystem::path(ROLYPOLY_SHARED_MESHES_DIR) / "bunny_576k.stl";
 
 design::DesignSettings settings() {
   design::DesignSettings s;
@@ -55,7 +56,8 @@ void BM_AnalysisBunnyFullCheck(benchmark::State& state) {
     benchmark::DoNotOptimize(a);
   }
   state.counters["hull_vertices"] = static_cast<double>(a.hull_vertices);
-  state.counters["mesh_vertices"] = static_cast<double>(d->upper_toy.vertices.size() + d->base_toy.vertices.size());
+  state.counters["mesh_vertices"] =
+      static_cast<double>(d->upper_toy.vertices.size() + d->base_toy.vertices.size());
   state.counters["azimuths"] = static_cast<double>(a.tilt.curves.size());
   state.counters["samples"] = a.tolerance.samples;
   state.counters["righting_deg"] = a.tilt.min_righting_tilt_deg;
