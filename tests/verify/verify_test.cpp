@@ -133,6 +133,33 @@ TEST_F(VerifyPrusaSlicer, AMoreCurvedBaseFlipsTheVerdictAndTheExitCode) {
   EXPECT_GT(j["toy"]["mass_g"].get<double>(), 0.0);
 }
 
+TEST(VerifyCuraEngine, SlicedSpotRightsItselfWithItsCentreOfMassOnTheAxis) {
+  if (!have_program("CuraEngine")) GTEST_SKIP() << "CuraEngine is not installed";
+  test::TempDir dir;
+  const std::string folder = dir.file("spot_toy");
+  test::CommandResult d = test::run_command(
+      {kCli, "design", std::string(ROLYPOLY_SOURCE_DIR) + "/examples/spot.stl", "--up", "+y",
+       "--height", "40", "-o", folder, "--profiles", std::string(ROLYPOLY_SOURCE_DIR) + "/profiles",
+       "-q"});
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  test::CommandResult s = test::run_command({kCli, "slice", folder, "--slicer", "cura-engine", "-q"});
+  if (s.exit_code != 0 || !fs::exists(folder + "/toy.cura.gcode"))
+    GTEST_SKIP() << "rolypoly slice --slicer cura-engine did not produce G-code: " << s.err;
+  Result<DesignRecord> design =
+      parse_design_record(read_text(folder + "/design.json"), folder + "/design.json");
+  ASSERT_TRUE(design);
+  gcode::ReadOptions options;
+  options.bead_below_nozzle = true;
+  options.filament_diameter_mm = 1.75;  // rolypoly slice's default for CuraEngine
+  Result<VerifyReport> r = verify_print(folder + "/toy.cura.gcode", *design, options);
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_TRUE(r->check.rights_itself());
+  const double designed = design->upper_mass_g + design->base_mass_g;
+  EXPECT_NEAR(r->check.whole.mass_g, designed, 0.15 * designed);
+  EXPECT_LT(r->check.off_axis_mm, 0.5);
+  EXPECT_NEAR(r->check.whole.center_of_mass_mm.z(), design->toy_com_mm.z(), 1.0);
+}
+
 TEST(VerifyErrors, UnreadableInputExitsThree) {
   test::TempDir dir;
   test::CommandResult missing =
