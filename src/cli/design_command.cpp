@@ -32,7 +32,7 @@ struct DesignArgs {
   std::string material = "pla";
   std::string print = "standard_0.2mm";
   std::string printer = "prusa_mk3s";
-  std::string density = "nominal";
+  std::string density = "auto";
   std::string profiles;
   double min_infill = 10.0;
   std::optional<double> cut_height;
@@ -134,7 +134,19 @@ int run_design(const DesignArgs& a) {
   in.up = *up;
 
   const std::filesystem::path profiles = profiles_dir(a.profiles);
-  Result<ProfileSet> set = load_profile_set(profiles, a.material, a.print, a.printer, a.density);
+  // "auto": the profile measured with PrusaSlicer (the default hand-off) for the print
+  // profile's infill pattern, when one ships; the unmeasured nominal mapping otherwise.
+  std::string density = a.density;
+  if (density == "auto") {
+    density = "nominal";
+    Result<std::filesystem::path> print_file = print_model::find_profile(profiles, "print", a.print);
+    if (print_file) {
+      Result<print_model::PrintProfile> print = print_model::load_print(*print_file);
+      const std::string measured = print ? "prusaslicer_" + print->infill_pattern + "_0.4n_0.2l" : "";
+      if (print && print_model::find_profile(profiles, "density", measured)) density = measured;
+    }
+  }
+  Result<ProfileSet> set = load_profile_set(profiles, a.material, a.print, a.printer, density);
   if (!set) return fail(set.error());
   design::DesignSettings& s = in.settings;
   s.material = set->material;
@@ -230,7 +242,9 @@ void add_design_command(CLI::App& app, CommandContext& context) {
   cmd->add_option("--material", args->material, "Material profile id or .json file")->capture_default_str();
   cmd->add_option("--print", args->print, "Print profile id or .json file")->capture_default_str();
   cmd->add_option("--printer", args->printer, "Printer profile id or .json file")->capture_default_str();
-  cmd->add_option("--density-profile", args->density, "Measured-density profile id or .json file")
+  cmd->add_option("--density-profile", args->density,
+                  "Measured-density profile id or .json file; auto: measured with PrusaSlicer for the print "
+                  "profile's pattern, else nominal")
       ->capture_default_str();
   cmd->add_option("--profiles", args->profiles, "Profiles folder (default: the installed profiles)");
   cmd->add_option("--min-infill", args->min_infill, "Lowest infill, nominal %")

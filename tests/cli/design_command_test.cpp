@@ -35,11 +35,23 @@ TEST(DesignCommand, BundledExampleDesignsIntoAToyThatRightsItself) {
   EXPECT_EQ(d["result"]["rights_itself"], true);
   EXPECT_LE(d["result"]["margin_ratio"].get<double>(), 0.9 + 1e-6);
   EXPECT_LT(d["result"]["off_axis_mm"].get<double>(), 0.01);
-  EXPECT_EQ(d["settings"]["density_profile"]["measured"], false);
+  // The default maps nominal infill through the profile measured with PrusaSlicer for the
+  // print profile's pattern (gyroid).
+  EXPECT_EQ(d["settings"]["density_profile"]["measured"], true);
+  EXPECT_EQ(d["settings"]["density_profile"]["id"], "prusaslicer_gyroid_0.4n_0.2l");
   EXPECT_FALSE(d["regions"].empty());
   for (const auto& region : d["regions"]) EXPECT_TRUE(fs::exists(fs::path(out) / region["file"].get<std::string>()));
-  // The unmeasured default is said on the terminal too.
+  EXPECT_EQ(r.err.find("unmeasured"), std::string::npos);
+}
+
+TEST(DesignCommand, NominalDensityProfileIsLabelledUnmeasured) {
+  test::TempDir dir;
+  const test::CommandResult r = test::run_command({kCli, "design", kExample.string(), "--up", "+y", "--height", "60",
+                                                   "--density-profile", "nominal", "-o", dir.file("t")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("unmeasured"), std::string::npos);
+  EXPECT_NE(r.out.find("UNMEASURED"), std::string::npos);
+  EXPECT_EQ(read_json(dir.file("t") + "/design.json")["settings"]["density_profile"]["measured"], false);
 }
 
 TEST(DesignCommand, JsonGoesToStdoutAndParses) {
