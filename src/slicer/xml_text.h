@@ -6,12 +6,13 @@
 #include <string_view>
 
 #include "mesh/triangle_mesh.h"
+#include "threemf/xml_escape.h"
 
 namespace rolypoly::slicer::detail {
 
 // Text for XML content or an attribute value: markup escaped, characters XML 1.0 forbids
 // dropped.
-std::string xml_escaped(std::string_view text);
+using threemf::xml_escaped;
 
 extern const std::string_view kContentTypesXml;   // [Content_Types].xml
 extern const std::string_view kRelationshipsXml;  // _rels/.rels → /3D/3dmodel.model

@@ -1,5 +1,7 @@
 #include "threemf/threemf_writer.h"
 
+#include "threemf/xml_escape.h"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -25,33 +27,6 @@ constexpr std::string_view kRelationships =
 </Relationships>
 )";
 
-// Text for an XML attribute value: markup escaped, characters XML 1.0 forbids dropped.
-std::string xml_escaped(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) >= 0x20 || c == '\t') out += c;
-    }
-  }
-  return out;
-}
 
 }  // namespace
 
