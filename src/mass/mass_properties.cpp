@@ -25,9 +25,11 @@ struct CompensatedSums {
 // Four doubles in one register (GCC/Clang vector extension): (x, y, z, 0). Built for
 // AVX2 where the processor has it, plain SSE2 otherwise (target_clones picks at load time).
 typedef double V4 __attribute__((vector_size(32)));
-typedef long long I4 __attribute__((vector_size(32)));
 
-__attribute__((always_inline)) inline V4 yzx(V4 v) { return __builtin_shuffle(v, I4{1, 2, 0, 3}); }
+// The (y, z, x) rotation and the vertex load are macros, not functions: a function passing a 256-bit vector
+// would have a different ABI in the AVX2 and the default clone (GCC ≥ 12 and Clang both
+// have __builtin_shufflevector).
+#define ROLYPOLY_YZX(v) __builtin_shufflevector((v), (v), 1, 2, 0, 3)
 
 // Per tetrahedron (origin, a, b, c) with D = a·(b×c) and s = a+b+c:
 //   ∫dV = D/6,  ∫p dV = D s/24,  ∫p_i p_j dV = D (s_i s_j + Σ_k a_i a_j) / 120.
@@ -38,15 +40,15 @@ __attribute__((target_clones("avx2", "default")))
 CompensatedSums raw_sums(const Vec3* v, const mesh::Triangle* tris, std::size_t n, const Vec3& o) {
   constexpr std::size_t kBlock = 512;
   const V4 origin{o.x(), o.y(), o.z(), 0.0};
-  auto load = [&](std::uint32_t i) { return V4{v[i].x(), v[i].y(), v[i].z(), 0.0} - origin; };
+#define ROLYPOLY_LOAD(i) (V4{v[i].x(), v[i].y(), v[i].z(), 0.0} - origin)
   CompensatedSums total;
   for (std::size_t begin = 0; begin < n; begin += kBlock) {
     const std::size_t end = begin + kBlock < n ? begin + kBlock : n;
     V4 vol{}, first{}, diag{}, off{};
     for (std::size_t t = begin; t < end; ++t) {
-      const V4 a = load(tris[t][0]), b = load(tris[t][1]), c = load(tris[t][2]);
-      const V4 byzx = yzx(b), cyzx = yzx(c);
-      const V4 bxc = byzx * yzx(cyzx) - yzx(byzx) * cyzx;  // b × c = b.yzx c.zxy − b.zxy c.yzx
+      const V4 a = ROLYPOLY_LOAD(tris[t][0]), b = ROLYPOLY_LOAD(tris[t][1]), c = ROLYPOLY_LOAD(tris[t][2]);
+      const V4 byzx = ROLYPOLY_YZX(b), cyzx = ROLYPOLY_YZX(c);
+      const V4 bxc = byzx * ROLYPOLY_YZX(cyzx) - ROLYPOLY_YZX(byzx) * cyzx;  // b × c = b.yzx c.zxy − b.zxy c.yzx
       const V4 ad = a * bxc;
       const double d = ad[0] + ad[1] + ad[2];
       const V4 dv = V4{d, d, d, d};
@@ -54,12 +56,15 @@ CompensatedSums raw_sums(const Vec3* v, const mesh::Triangle* tris, std::size_t 
       vol += dv;
       first += dv * sum;
       diag += dv * (sum * sum + a * a + b * b + c * c);
-      off += dv * (sum * yzx(sum) + a * yzx(a) + b * byzx + c * cyzx);
+      off += dv * (sum * ROLYPOLY_YZX(sum) + a * ROLYPOLY_YZX(a) + b * byzx + c * cyzx);
     }
     total.add({vol[0], first[0], first[1], first[2], diag[0], diag[1], diag[2], off[0], off[1], off[2]});
   }
   return total;
 }
+
+#undef ROLYPOLY_YZX
+#undef ROLYPOLY_LOAD
 
 }  // namespace
 
