@@ -1,3 +1,4 @@
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -43,6 +44,7 @@ struct DesignArgs {
   std::vector<double> weights;
   double margin = 0.9;
   double cell_mm = 0.0;
+  bool margin_given = false;  // --margin on the command line: never changed for the user
   bool json = false;
   bool quiet = false;
 };
@@ -193,11 +195,35 @@ int run_design(const DesignArgs& a) {
   if (!upper) return fail(upper.error(), "the mesh could not be cut at the interface");
 
   Result<design::Design> result = design::design_toy(*upper, s, progress);
-  term.finish_progress();
   if (!result) return fail(result.error());
-  design::Design& d = *result;
-  Result<design::BaseTessellation> tessellation = analysis::refine_base_for_flat_spots(d, s);
+  Result<design::BaseTessellation> tessellation = analysis::refine_base_for_flat_spots(*result, s);
   if (!tessellation) return fail(tessellation.error());
+  // A dome printed in layers ends in a flat tip and terraces the toy can stall on (issue 3):
+  // unless the user chose the margin, lower it until the printed steps stall under 1°.
+  if (!a.margin_given) {
+    const analysis::FlatSpots flat = analysis::analyse_flat_spots(
+        result->base_toy, result->base, *tessellation, result->check.whole.center_of_mass_mm.z(),
+        s.print.layer_height_mm);
+    if (!flat.layers_ok && flat.layer_margin_needed > 0.1 && flat.layer_margin_needed < s.margin) {
+      design::DesignSettings tighter = s;
+      tighter.margin = std::floor(flat.layer_margin_needed * 1000.0) / 1000.0;
+      Result<design::Design> again = design::design_toy(*upper, tighter, progress);
+      if (again) {
+        Result<design::BaseTessellation> t = analysis::refine_base_for_flat_spots(*again, tighter);
+        if (t) {
+          again->notes.push_back(fmt::format(
+              "margin limit lowered from {:.3f} to {:.3f} so that the {:.2f} mm layer steps of the printed dome "
+              "stall the toy less than 1° short of upright (--margin to choose)",
+              s.margin, tighter.margin, s.print.layer_height_mm));
+          s.margin = tighter.margin;
+          result = std::move(again);
+          tessellation = std::move(t);
+        }
+      }
+    }
+  }
+  term.finish_progress();
+  design::Design& d = *result;
 
   const std::filesystem::path folder =
       a.output.empty() ? std::filesystem::path(std::filesystem::path(a.mesh).stem().string() + "_toy")
@@ -257,13 +283,18 @@ void add_design_command(CLI::App& app, CommandContext& context) {
   cmd->add_option("--peg-clearance", args->peg_clearance, "Socket clearance, mm")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd->add_option("--weights", args->weights, "λ_S,λ_P,λ_D of eq. 23 (default 0.2,0.2,6)")->delimiter(',')->expected(3);
-  cmd->add_option("--margin", args->margin, "Stability limit on 2a·c_M (1 is the threshold)")
-      ->check(CLI::Range(0.1, 1.0))->capture_default_str();
+  CLI::Option* margin = cmd->add_option("--margin", args->margin,
+                                        "Stability limit on 2a·c_M (1 is the threshold); by default lowered "
+                                        "further when the printed layer steps would stall the toy by 1° or more")
+                            ->check(CLI::Range(0.1, 1.0))->capture_default_str();
   cmd->add_option("--cell-size", args->cell_mm, "Region grid cell, mm (default: from the size)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--json", args->json, "Print the design record as JSON on stdout");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress or notes on stderr");
-  cmd->callback([args, &context] { context.exit_code = run_design(*args); });
+  cmd->callback([args, margin, &context] {
+    args->margin_given = margin->count() > 0;
+    context.exit_code = run_design(*args);
+  });
 }
 
 }  // namespace rolypoly::cli
