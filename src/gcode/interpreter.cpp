@@ -213,7 +213,8 @@ void Interpreter::comment(std::string_view c) {
     return;
   }
   if (starts_with(c, "estimated printing time (normal mode) =")) {
-    if (auto v = duration(c.substr(40))) info_.time_normal_s = *v;
+    if (auto v = duration(c.size() > 40 ? c.substr(40) : std::string_view{}))
+      info_.time_normal_s = *v;
     return;
   }
   if (const std::size_t at = c.find("total estimated time:"); at != std::string_view::npos) {
