@@ -26,16 +26,3 @@ foreach(target ${ROLYPOLY_FUZZ_TARGETS})
 endforeach()
 list(TRANSFORM ROLYPOLY_FUZZ_TARGETS PREPEND fuzz_ OUTPUT_VARIABLE ROLYPOLY_FUZZ_EXECUTABLES)
 add_custom_target(fuzz_all DEPENDS ${ROLYPOLY_FUZZ_EXECUTABLES})
-
-# Temporary: src/mass/mass_properties.cpp uses GCC's __builtin_shuffle, which clang lacks
-# (clang has __builtin_shufflevector); its only use is the (y, z, x) rotation yzx(). Until
-# the file builds with clang, the fuzz tree maps that one call, and builds the file for
-# AVX2 (clang refuses its 256-bit vector arguments otherwise; the fuzz targets do not reach
-# it, so a fuzzing machine without AVX2 only loses it). Remove once it builds with clang.
-file(READ ${PROJECT_SOURCE_DIR}/src/mass/mass_properties.cpp ROLYPOLY_MASS_SOURCE)
-if(ROLYPOLY_MASS_SOURCE MATCHES "__builtin_shuffle\\(v, I4\\{1, 2, 0, 3\\}\\)")
-  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/mass/mass_properties.cpp
-      DIRECTORY ${PROJECT_SOURCE_DIR}/src
-      PROPERTIES COMPILE_OPTIONS
-      "-D__builtin_shuffle(v,...)=__builtin_shufflevector(v,v,1,2,0,3);-mavx2")
-endif()
