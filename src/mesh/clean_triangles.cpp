@@ -1,5 +1,7 @@
 #include "mesh/clean_triangles.h"
 
+#include "mesh/hash_mix.h"
+
 #include <algorithm>
 
 #include "mesh/self_intersections.h"
@@ -10,15 +12,7 @@ namespace {
 constexpr std::uint32_t kNoGroup = 0xffffffffu;
 constexpr std::size_t kFirstPairs = 8;
 
-std::uint64_t mix(std::uint64_t h) {
-  // Finaliser of MurmurHash3 (Appleby).
-  h ^= h >> 33;
-  h *= 0xff51afd7ed558ccdULL;
-  h ^= h >> 33;
-  h *= 0xc4ceb9fe1a85ec53ULL;
-  h ^= h >> 33;
-  return h;
-}
+using detail::mix;
 
 Triangle sorted(Triangle t) {
   if (t[0] > t[1]) std::swap(t[0], t[1]);

@@ -1,5 +1,7 @@
 #include "mesh/self_intersections.h"
 
+#include "mesh/hash_mix.h"
+
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/box_intersection_d.h>
 #include <CGAL/intersections.h>
@@ -187,15 +189,7 @@ class PairTester {
   const std::vector<std::uint8_t>& cleared_;
 };
 
-std::uint64_t mix(std::uint64_t h) {
-  // Finaliser of MurmurHash3 (Appleby).
-  h ^= h >> 33;
-  h *= 0xff51afd7ed558ccdULL;
-  h ^= h >> 33;
-  h *= 0xc4ceb9fe1a85ec53ULL;
-  h ^= h >> 33;
-  return h;
-}
+using detail::mix;
 
 // Candidate pairs from a uniform grid of cells twice the median triangle's size: each box
 // goes into the cells it overlaps, the cells are hashed into buckets (a counting sort), and a

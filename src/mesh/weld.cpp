@@ -1,5 +1,7 @@
 #include "mesh/weld.h"
 
+#include "mesh/hash_mix.h"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -9,15 +11,7 @@
 namespace rolypoly::mesh {
 namespace {
 
-std::uint64_t mix(std::uint64_t h) {
-  // Finaliser of MurmurHash3 (Appleby): spreads every input bit over the word.
-  h ^= h >> 33;
-  h *= 0xff51afd7ed558ccdULL;
-  h ^= h >> 33;
-  h *= 0xc4ceb9fe1a85ec53ULL;
-  h ^= h >> 33;
-  return h;
-}
+using detail::mix;
 
 std::uint64_t bits_of(double x) {
   x += 0.0;  // -0 becomes +0, so the two weld together
