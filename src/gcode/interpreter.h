@@ -98,6 +98,8 @@ class Interpreter {
 
  private:
   Status command(const GcodeLine& g);
+  // Where X/Y/Z of a move or arc take the nozzle (units, relative mode and G92 applied).
+  Result<Vec3> target_of(const GcodeLine& g, double scale) const;
   Status move(const GcodeLine& g);
   Status arc(const GcodeLine& g, bool clockwise);
   void comment(std::string_view c);
