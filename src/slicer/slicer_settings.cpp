@@ -100,6 +100,9 @@ Result<Settings> prusa_object_settings(const print_model::PrintProfile& print,
       // Thickness minimums would add solid layers the mass model does not know about.
       {"top_solid_min_thickness", "0"},
       {"bottom_solid_min_thickness", "0"},
+      // PrusaSlicer's default (70 mm²) turns every small section of the toy (ears, legs,
+      // tail) solid, which the mass model would not see.
+      {"solid_infill_below_area", "0"},
       {"extrusion_width", width},
       {"perimeter_extrusion_width", width},
       {"external_perimeter_extrusion_width", width},
