@@ -1,6 +1,7 @@
 # The library, by topic; every topic folder's .cpp files belong to it. The CLI is a thin
 # layer on top (src/cli/, one file per subcommand).
-set(ROLYPOLY_TOPICS core mesh mass design print_model threemf slicer gcode report analysis verify)
+set(ROLYPOLY_TOPICS core mesh mass design print_model threemf slicer gcode report analysis verify
+    postprocess)
 set(ROLYPOLY_LIB_SOURCES)
 foreach(topic ${ROLYPOLY_TOPICS})
   file(GLOB topic_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${topic}/*.cpp)

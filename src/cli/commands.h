@@ -17,5 +17,6 @@ void add_print_command(CLI::App& app, CommandContext& context);
 void add_slice_command(CLI::App& app, CommandContext& context);
 void add_verify_command(CLI::App& app, CommandContext& context);
 void add_calibrate_command(CLI::App& app, CommandContext& context);
+void add_postprocess_command(CLI::App& app, CommandContext& context);
 
 }  // namespace rolypoly::cli

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   add_slice_command(app, context);
   add_verify_command(app, context);
   add_calibrate_command(app, context);
+  add_postprocess_command(app, context);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

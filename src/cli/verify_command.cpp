@@ -14,8 +14,6 @@
 #include "cli/commands.h"
 #include "cli/exit_codes.h"
 #include "cli/terminal.h"
-#include "mesh/mesh_reader.h"
-#include "mesh/triangle_mesh.h"
 #include "verify/verify.h"
 
 namespace rolypoly::cli {
@@ -71,30 +69,11 @@ void print_part(const char* name, const verify::PartMeasure& part, double design
 void run(const VerifyArgs& args, CommandContext& context) {
   Terminal terminal(detect_terminal(args.quiet));
   const std::filesystem::path dpath = design_file(args);
-  std::ifstream in(dpath, std::ios::binary);
-  if (!in) {
-    terminal.error(make_error(ErrorCode::kIo, "cannot read the design record", dpath.string()),
-                   "give --design DIR/design.json as written by rolypoly design");
-    context.exit_code = kExitInput;
-    return;
-  }
-  std::stringstream text;
-  text << in.rdbuf();
-  auto design = verify::parse_design_record(text.str(), dpath.string());
+  auto design = verify::load_design_record(dpath);
   if (!design) {
-    terminal.error(design.error(), "give the design.json written by rolypoly design");
+    terminal.error(design.error(), "give --design DIR/design.json as written by rolypoly design");
     context.exit_code = kExitInput;
     return;
-  }
-  if (!design->has_plate) {
-    // Registration by bounds needs U's toy-frame footprint.
-    auto upper = mesh::read_mesh(dpath.parent_path() / "upper.stl");
-    if (upper && !upper->vertices.empty()) {
-      const mesh::BoundingBox box = mesh::bounding_box(*upper);
-      design->upper_min_mm = box.min;
-      design->upper_max_mm = box.max;
-      design->has_upper_bounds = true;
-    }
   }
   gcode::ReadOptions options;
   options.filament_diameter_mm = args.filament_diameter_mm;

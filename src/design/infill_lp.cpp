@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <glpk.h>
 
+#include "core/glpk_support.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -32,56 +34,6 @@
 
 namespace rolypoly::design {
 namespace {
-
-struct LpDeleter {
-  void operator()(glp_prob* lp) const { glp_delete_prob(lp); }
-};
-using Lp = std::unique_ptr<glp_prob, LpDeleter>;
-
-// GLPK's terminal output off while we use it (the library never prints).
-class QuietGlpk {
- public:
-  QuietGlpk() : previous_(glp_term_out(GLP_OFF)) {}
-  ~QuietGlpk() { glp_term_out(previous_); }
-  QuietGlpk(const QuietGlpk&) = delete;
-  QuietGlpk& operator=(const QuietGlpk&) = delete;
-
- private:
-  int previous_;
-};
-
-enum class LpStatus { kOptimal, kInfeasible, kFailed };
-
-// meth: GLP_DUALP for the boxed Dinkelbach LPs (bound flips are cheap there), GLP_PRIMAL for
-// Charnes–Cooper, whose degenerate LPs at a minimal shift stall the dual simplex.
-LpStatus run_simplex(glp_prob* lp, std::size_t columns, int meth) {
-  glp_smcp parm;
-  glp_init_smcp(&parm);
-  parm.msg_lev = GLP_MSG_OFF;
-  parm.meth = meth;
-  parm.r_test = GLP_RT_FLIP;
-  parm.presolve = GLP_OFF;  // keep the basis between LPs, and report infeasibility as a status
-  parm.it_lim = static_cast<int>(std::min<std::size_t>(100000 + 50 * columns, 50'000'000));
-  int ret = glp_simplex(lp, &parm);
-  if (ret == GLP_EBADB || ret == GLP_ESING || ret == GLP_ECOND) {
-    glp_adv_basis(lp, 0);
-    ret = glp_simplex(lp, &parm);
-  }
-  if (ret != 0) return LpStatus::kFailed;
-  switch (glp_get_status(lp)) {
-    case GLP_OPT:
-      return LpStatus::kOptimal;
-    case GLP_NOFEAS:
-      return LpStatus::kInfeasible;
-    default:
-      break;
-  }
-  // The dual simplex reports primal infeasibility as dual unboundedness.
-  if (glp_get_dual_stat(lp) == GLP_NOFEAS || glp_get_prim_stat(lp) == GLP_NOFEAS) {
-    return LpStatus::kInfeasible;
-  }
-  return LpStatus::kFailed;
-}
 
 // The problem in grams and millimetres, U possibly shifted.
 struct Data {

@@ -6,7 +6,12 @@
 #include <array>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <fstream>
+#include <sstream>
 #include <unordered_map>
+
+#include "mesh/mesh_reader.h"
+#include "mesh/triangle_mesh.h"
 
 namespace rolypoly::verify {
 namespace {
@@ -85,6 +90,8 @@ Result<DesignRecord> parse_design_record(std::string_view json_text, std::string
     r.base.a_per_mm = d.at("base").at("a_per_mm").get<double>();
     r.base.radius_mm = d.at("base").at("radius_mm").get<double>();
     r.footprint_radius_mm = d.at("upper").at("footprint_radius_mm").get<double>();
+    if (d.at("settings").contains("margin_limit"))
+      r.margin_limit = d.at("settings").at("margin_limit").get<double>();
     r.upper_mass_g = d.at("upper").at("mass").at("mass_g").get<double>();
     r.upper_com_mm = vec3(d.at("upper").at("mass").at("center_of_mass_mm"));
     r.base_mass_g = d.at("base").at("mass").at("mass_g").get<double>();
@@ -129,6 +136,39 @@ Result<DesignRecord> parse_design_record(std::string_view json_text, std::string
         return make_error(ErrorCode::kParse, fmt::format("region cell {} is off the grid", c),
                           std::string(name));
   return r;
+}
+
+Result<DesignRecord> load_design_record(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return make_error(ErrorCode::kIo, "cannot read the design record", path.string());
+  std::stringstream text;
+  text << in.rdbuf();
+  auto design = parse_design_record(text.str(), path.string());
+  if (!design) return design;
+  if (!design->has_plate) {
+    auto upper = mesh::read_mesh(path.parent_path() / "upper.stl");
+    if (upper && !upper->vertices.empty()) {
+      const mesh::BoundingBox box = mesh::bounding_box(*upper);
+      design->upper_min_mm = box.min;
+      design->upper_max_mm = box.max;
+      design->has_upper_bounds = true;
+    }
+  }
+  return design;
+}
+
+PlateBox base_plate_box(const DesignRecord& design, const RigidMap& base_to_plate) {
+  const double r = design.base.radius_mm, h = design.base.height_mm();
+  PlateBox box{Vec3::Constant(1e300), Vec3::Constant(-1e300)};
+  for (int corner = 0; corner < 8; ++corner) {
+    const Vec3 p((corner & 1) ? r : -r, (corner & 2) ? r : -r, (corner & 4) ? h : 0.0);
+    const Vec3 q = base_to_plate.rotation * p + base_to_plate.translation_mm;
+    box.min_mm = box.min_mm.cwiseMin(q);
+    box.max_mm = box.max_mm.cwiseMax(q);
+  }
+  box.min_mm -= Vec3::Constant(2.0);
+  box.max_mm += Vec3::Constant(2.0);
+  return box;
 }
 
 Result<VerifyReport> verify_print(const std::filesystem::path& gcode_path,
@@ -196,25 +236,11 @@ Result<VerifyReport> verify_print(const std::filesystem::path& gcode_path,
   std::vector<int> level_of_cell(static_cast<std::size_t>(cells), -1);
   for (int l = 0; l < n; ++l)
     for (int c : design.regions[l].cells) level_of_cell[static_cast<std::size_t>(c)] = l;
-  // Each object's plate footprint (toy bounds mapped), with a 2 mm margin.
-  auto plate_box = [](const RigidMap& m, const Vec3& lo, const Vec3& hi) {
-    Vec3 bmin = Vec3::Constant(1e300), bmax = Vec3::Constant(-1e300);
-    for (int corner = 0; corner < 8; ++corner) {
-      const Vec3 p((corner & 1) ? hi.x() : lo.x(), (corner & 2) ? hi.y() : lo.y(),
-                   (corner & 4) ? hi.z() : lo.z());
-      const Vec3 q = m.rotation * p + m.translation_mm;
-      bmin = bmin.cwiseMin(q);
-      bmax = bmax.cwiseMax(q);
-    }
-    return std::pair<Vec3, Vec3>(bmin - Vec3::Constant(2.0), bmax + Vec3::Constant(2.0));
-  };
-  const double r = design.base.radius_mm;
-  const auto base_box = plate_box(base_map, Vec3(-r, -r, 0), Vec3(r, r, h));
+  const PlateBox base_box = base_plate_box(design, base_map);
   const DesignRecord* dp = &design;
   options.max_regions = static_cast<std::size_t>(n + 2);
   options.region_of = [=, &level_of_cell](const Vec3& p) {
-    if ((p.array() >= base_box.first.array()).all() && (p.array() <= base_box.second.array()).all())
-      return n + 1;
+    if (base_box.contains(p)) return n + 1;
     const Vec3 t = upper_map.rotation.transpose() * (p - upper_map.translation_mm);
     const Vec3 g = (t - dp->grid_origin_mm) / dp->cell_mm;
     const long i = static_cast<long>(std::floor(g.x())), j = static_cast<long>(std::floor(g.y())),
@@ -223,6 +249,8 @@ Result<VerifyReport> verify_print(const std::filesystem::path& gcode_path,
     const int l = level_of_cell[static_cast<std::size_t>(i + dp->nx * (j + dp->ny * k))];
     return l < 0 ? n : l;
   };
+  report.upper_to_plate = upper_map;
+  report.base_to_plate = base_map;
   auto measured = gcode::measure_gcode(gcode_path, options, progress);
   if (!measured) return measured.error();
   report.extrusion = std::move(*measured);

@@ -32,6 +32,15 @@ struct RigidMap {  // p_plate = rotation · p_toy + translation_mm
   Vec3 translation_mm = Vec3::Zero();
 };
 
+// The plate-frame box around L (its toy bounding box −r…r, 0…h carried by `base_to_plate`),
+// grown by 2 mm: deposits inside it are L's.
+struct PlateBox {
+  Vec3 min_mm = Vec3::Zero(), max_mm = Vec3::Zero();
+  bool contains(const Vec3& p) const {
+    return (p.array() >= min_mm.array()).all() && (p.array() <= max_mm.array()).all();
+  }
+};
+
 struct DesignRegion {
   double nominal_percent = 0.0;
   double fraction = 0.0;           // real volume fraction the design assumed
@@ -44,6 +53,7 @@ struct DesignRecord {
   double density_g_cm3 = 0.0;
   design::BaseShape base;
   double footprint_radius_mm = 0.0;
+  double margin_limit = 0.9;  // the design's 2a·c_M limit (settings.margin_limit)
   double upper_mass_g = 0.0, base_mass_g = 0.0;
   Vec3 upper_com_mm = Vec3::Zero(), base_com_mm = Vec3::Zero(), toy_com_mm = Vec3::Zero();
   Vec3 grid_origin_mm = Vec3::Zero();
@@ -57,6 +67,13 @@ struct DesignRecord {
   Vec3 upper_min_mm = Vec3::Zero(), upper_max_mm = Vec3::Zero();
   bool has_upper_bounds = false;
 };
+
+// Reads and parses a design.json; when it has no plate entry, U's toy-frame bounds come from
+// the upper.stl beside it (registration by bounds needs them). Errors: kIo when unreadable,
+// kParse as parse_design_record.
+Result<DesignRecord> load_design_record(const std::filesystem::path& path);
+
+PlateBox base_plate_box(const DesignRecord& design, const RigidMap& base_to_plate);
 
 // Errors: kParse with `name` when the JSON is malformed or misses a needed field.
 Result<DesignRecord> parse_design_record(std::string_view json_text, std::string_view name);
@@ -77,6 +94,7 @@ struct PartMeasure {
 struct VerifyReport {
   gcode::ExtrusionReport extrusion;  // the whole file, plate frame
   std::string registration;         // "design.json plate transform" or "bounds matching"
+  RigidMap upper_to_plate, base_to_plate;  // the registration found
   PartMeasure upper, base;
   gcode::FeatureTotals unassigned;   // model material in neither part
   std::vector<RegionCheck> regions;

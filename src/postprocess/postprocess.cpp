@@ -1,0 +1,262 @@
+#include "postprocess/postprocess.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "gcode/line_reader.h"
+#include "postprocess/e_word.h"
+#include "postprocess/sparse_moves.h"
+#include "postprocess/upper_cells.h"
+#include "report/atomic_file.h"
+
+namespace rolypoly::postprocess {
+namespace {
+
+constexpr double kInch = 25.4;
+
+double filament_area_mm2(const verify::VerifyReport& r) {
+  const double d = r.extrusion.filament_diameter_mm;
+  return d > 0 ? std::numbers::pi * d * d / 4.0 : 0.0;
+}
+
+mass::Moments toy_moments_g(const design::ToyCheck& c) {
+  mass::Moments m;
+  m.zeroth = c.whole.mass_g;
+  m.first = c.whole.mass_g * c.whole.center_of_mass_mm;
+  return m;
+}
+
+// Per-cell sums of share × move moments (toy frame) over U's sparse infill.
+Result<std::vector<CellDeposit>> measure_cells(const std::filesystem::path& gcode,
+                                               const UpperCells& cells, double area_mm2,
+                                               const ProgressFn& progress) {
+  std::vector<CellDeposit> out(static_cast<std::size_t>(cells.cell_count()));
+  Status s = scan_sparse_moves(
+      gcode, cells, area_mm2,
+      [&](const ScanLine& line) {
+        if (!line.move) return ok_status();
+        for (const auto& [cell, share] : line.move->cells) {
+          if (cell < 0) continue;
+          CellDeposit& d = out[static_cast<std::size_t>(cell)];
+          d.volume_mm3 += share * line.move->volume_mm3;
+          d.first_mm4 += share * line.move->volume_mm3 * line.move->centroid_toy_mm;
+        }
+        return ok_status();
+      },
+      progress);
+  if (!s.ok()) return s.error();
+  return out;
+}
+
+// Writes `gcode` with the plan's scales applied into `out`, old blocks dropped. E words of
+// sparse moves are scaled; with absolute E every later E word is shifted by what the
+// scaled moves added (G92 E resets that), since the firmware's E position moved with them.
+Status write_corrected(const std::filesystem::path& gcode, const UpperCells& cells,
+                       double area_mm2, const std::vector<double>& scale, report::AtomicFile& out,
+                       const ProgressFn& progress) {
+  BlockTracker tracker;
+  double offset = 0.0;  // E word units
+  std::string edited;
+  return scan_sparse_moves(
+      gcode, cells, area_mm2,
+      [&](const ScanLine& line) -> Status {
+        if (tracker.classify(line.text) == BlockTracker::Kind::kOldBlock) return ok_status();
+        std::string_view text = line.text;
+        if (line.resets_e) {
+          offset = 0.0;
+        } else if (line.move) {
+          double s = 0.0;
+          for (const auto& [cell, share] : line.move->cells)
+            s += share * (cell < 0 ? 1.0 : scale[static_cast<std::size_t>(cell)]);
+          const std::optional<NumberSpan> span = find_e_value(text);
+          if (span && (std::abs(s - 1.0) > 1e-9 || (!line.e_relative && offset != 0.0))) {
+            const double word = std::strtod(std::string(text.substr(span->begin, span->end - span->begin)).c_str(), nullptr);
+            const double delta = line.e_relative ? word : line.move->e / (line.inches ? kInch : 1.0);
+            const double added = (s - 1.0) * delta;
+            edited = with_e_value(text, *span, line.e_relative ? word * s : word + offset + added);
+            offset += added;
+            text = edited;
+          }
+        } else if (line.motion_with_e && !line.e_relative && offset != 0.0) {
+          if (const std::optional<NumberSpan> span = find_e_value(text)) {
+            const double word = std::strtod(std::string(text.substr(span->begin, span->end - span->begin)).c_str(), nullptr);
+            edited = with_e_value(text, *span, word + offset);
+            text = edited;
+          }
+        }
+        if (Status w = out.write(text); !w.ok()) return w;
+        return out.write("\n");
+      },
+      progress);
+}
+
+// Copies `source` into `out` with `block` placed after the leading comments and any old
+// block dropped.
+Status write_with_block(const std::filesystem::path& source, const std::string& block,
+                        report::AtomicFile& out) {
+  BlockTracker tracker;
+  bool placed = false;
+  Status s = gcode::read_lines(source, gcode::LineLimits{}, [&](std::string_view line, std::size_t) {
+    const BlockTracker::Kind kind = tracker.classify(line);
+    if (kind == BlockTracker::Kind::kOldBlock) return ok_status();
+    if (kind == BlockTracker::Kind::kBody && !placed) {
+      placed = true;
+      if (Status w = out.write(block); !w.ok()) return w;
+    }
+    if (Status w = out.write(line); !w.ok()) return w;
+    return out.write("\n");
+  });
+  if (!s.ok()) return s;
+  if (!placed) return out.write(block);
+  return ok_status();
+}
+
+std::string vec_text(const Vec3& v) { return fmt::format("({:.2f}, {:.2f}, {:.2f}) mm", v.x(), v.y(), v.z()); }
+
+ReportEntries report_entries(const verify::VerifyReport& r, const verify::DesignRecord& design,
+                             const PostprocessOptions& options, const std::string& correction,
+                             bool rights_itself) {
+  const design::ToyCheck& c = r.check;
+  const double designed = design.upper_mass_g + design.base_mass_g;
+  return {
+      {"verdict", rights_itself ? "rights itself" : "would NOT right itself"},
+      {"design", options.design_label},
+      {"slicer", r.extrusion.slicer.empty() ? "unknown" : r.extrusion.slicer},
+      {"mass", fmt::format("{:.2f} g (designed {:.2f} g)", c.whole.mass_g, designed)},
+      {"centre_of_mass", fmt::format("{} (designed {})", vec_text(c.whole.center_of_mass_mm), vec_text(design.toy_com_mm))},
+      {"off_axis", fmt::format("{:.3f} mm", c.off_axis_mm)},
+      {"margin", fmt::format("{:.2f} mm (2a·c_M = {:.3f}, design limit {:.3f})", c.margin_mm, c.margin_ratio,
+                             design.margin_limit)},
+      {"lean", fmt::format("{:.2f} degrees", c.lean_deg)},
+      {"amplitude", fmt::format("{:.2f} degrees", c.amplitude_deg)},
+      {"correction", correction},
+  };
+}
+
+Error write_failure(Error e) {
+  e.message = std::string(kWriteFailure) + e.message;
+  return e;
+}
+
+}  // namespace
+
+Result<PostprocessResult> postprocess_gcode(const std::filesystem::path& gcode,
+                                            const verify::DesignRecord& design,
+                                            const PostprocessOptions& options,
+                                            const ProgressFn& progress) {
+  PostprocessResult result;
+  Result<BlockScan> scan = scan_block(gcode);
+  if (!scan) return scan.error();
+  if (scan->entries) {
+    const std::optional<std::string> stored = entry(*scan->entries, "body_hash");
+    if (stored && *stored == BodyHash::text(scan->body_hash)) {
+      result.outcome = Outcome::kAlreadyProcessed;
+      result.entries = *scan->entries;
+      const std::optional<std::string> verdict = entry(result.entries, "verdict");
+      result.rights_itself = verdict && *verdict == "rights itself";
+      return result;
+    }
+    result.notes.push_back("the file has an older rolypoly report that no longer matches it: measured again");
+  }
+  if (!options.check_only && ::access(gcode.c_str(), W_OK) != 0)
+    return make_error(ErrorCode::kIo,
+                      std::string(kWriteFailure) + "it is read-only (use --check-only to only report)",
+                      gcode.string());
+
+  auto before = verify::verify_print(gcode, design, options.read, progress);
+  if (!before) return before.error();
+  result.before = std::move(*before);
+  const verify::VerifyReport& b = *result.before;
+  const double a = design.base.a_per_mm;
+  result.height_limit_mm = std::min(design.toy_com_mm.z() + options.height_allowance_mm,
+                                    design.margin_limit / (2.0 * a));
+  const double z = b.check.whole.center_of_mass_mm.z();
+  const bool needs = b.check.off_axis_mm > options.off_axis_trigger_mm || z > result.height_limit_mm ||
+                     !b.check.rights_itself();
+
+  const UpperCells cells(design, b.upper_to_plate, b.base_to_plate);
+  const double area = filament_area_mm2(b);
+  std::string correction = "none needed";
+  std::optional<report::AtomicFile> corrected;
+  if (needs && !options.correct) correction = "needed but not allowed (--no-correct)";
+  if (needs && options.correct) {
+    auto deposits = measure_cells(gcode, cells, area, progress);
+    if (!deposits) return deposits.error();
+    CorrectionGoal goal;
+    goal.max_change = options.max_change;
+    goal.max_height_mm = result.height_limit_mm;
+    auto plan = plan_correction(toy_moments_g(b.check), *deposits, design.density_g_cm3 / 1000.0, goal);
+    if (!plan) return plan.error();
+    result.plan = std::move(*plan);
+    const CorrectionPlan& p = *result.plan;
+    if (p.cells_changed == 0) {
+      correction = "needed, but no sparse infill of U can move the centre of mass";
+    } else {
+      double lo = 1.0, hi = 1.0;
+      for (double s : p.scale) lo = std::min(lo, s), hi = std::max(hi, s);
+      correction = fmt::format(
+          "sparse infill of {} design cells scaled by {:.3f} to {:.3f} ({:+.2f} g); before: off axis {:.3f} mm, "
+          "centre of mass height {:.2f} mm (limit {:.2f} mm)",
+          p.cells_changed, lo, hi, p.material_change_g, b.check.off_axis_mm, z, result.height_limit_mm);
+      if (!options.check_only) {
+        auto temp = report::AtomicFile::create(gcode);
+        if (!temp) return write_failure(temp.error());
+        corrected.emplace(std::move(*temp));
+        Status w = write_corrected(gcode, cells, area, p.scale, *corrected, progress);
+        if (!w.ok()) return w.error().code == ErrorCode::kIo ? write_failure(w.error()) : w.error();
+        if (Status f = corrected->flush(); !f.ok()) return write_failure(f.error());
+        auto after = verify::verify_print(corrected->temp_path(), design, options.read, progress);
+        if (!after) return after.error();
+        result.after = std::move(*after);
+      }
+    }
+  }
+
+  const verify::VerifyReport& final_report = *result.final_report();
+  const design::ToyCheck& c = final_report.check;
+  result.rights_itself = c.rights_itself() && c.off_axis_mm <= options.max_off_axis_mm;
+  if (!c.rights_itself()) {
+    result.problem = fmt::format(
+        "the printed toy would not right itself: its centre of mass is {:.2f} mm high, {:.2f} mm above the "
+        "righting point {:.2f} mm{}. Re-design with a flatter base (rolypoly design --margin {:.2f}) or slice with "
+        "the print profile the design assumed (perimeters, top/bottom layers, infill pattern)",
+        c.whole.center_of_mass_mm.z(), -c.margin_mm, c.righting_height_mm,
+        options.correct ? ", even with the sparse infill corrected by up to ±15 %" : "",
+        std::max(0.5, design.margin_limit - 0.1));
+  } else if (c.off_axis_mm > options.max_off_axis_mm) {
+    result.problem = fmt::format(
+        "the printed centre of mass is {:.3f} mm off the axis (more than {:.2f} mm, a rest lean of {:.2f} "
+        "degrees){}. Slice with the settings the design assumed, or let rolypoly design --slicer fit the "
+        "infill to this slicer",
+        c.off_axis_mm, options.max_off_axis_mm, c.lean_deg,
+        options.correct ? " even after correcting the sparse infill by up to ±15 %" : "");
+  }
+  result.entries = report_entries(final_report, design, options, correction, result.rights_itself);
+  if (options.check_only) {
+    result.outcome = Outcome::kChecked;
+    return result;
+  }
+  if (!result.rights_itself) {
+    result.outcome = Outcome::kRejected;
+    return result;  // `corrected` is discarded: the slicer's file stays as it was
+  }
+
+  // The body hash of what the final file holds outside the block.
+  const std::filesystem::path source = corrected ? corrected->temp_path() : gcode;
+  Result<BlockScan> body = scan_block(source);
+  if (!body) return body.error();
+  result.entries.emplace_back("body_hash", BodyHash::text(body->body_hash));
+  auto final_file = report::AtomicFile::create(gcode);
+  if (!final_file) return write_failure(final_file.error());
+  if (Status w = write_with_block(source, format_block(result.entries, options.version), *final_file); !w.ok())
+    return write_failure(w.error());
+  if (Status cm = final_file->commit(); !cm.ok()) return write_failure(cm.error());
+  result.outcome = corrected ? Outcome::kCorrected : Outcome::kWritten;
+  return result;
+}
+
+}  // namespace rolypoly::postprocess

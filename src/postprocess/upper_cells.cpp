@@ -1,0 +1,35 @@
+#include "postprocess/upper_cells.h"
+
+#include <cmath>
+
+namespace rolypoly::postprocess {
+
+UpperCells::UpperCells(const verify::DesignRecord& design, const verify::RigidMap& upper_to_plate,
+                       const verify::RigidMap& base_to_plate)
+    : design_(&design), upper_(upper_to_plate) {
+  const std::size_t cells = static_cast<std::size_t>(design.nx) * design.ny * design.nz;
+  correctable_.assign(cells, 0);
+  for (const verify::DesignRegion& region : design.regions) {
+    if (region.nominal_percent >= 99.95) continue;
+    for (int c : region.cells) correctable_[static_cast<std::size_t>(c)] = 1;
+  }
+  base_box_ = verify::base_plate_box(design, base_to_plate);
+}
+
+Vec3 UpperCells::to_toy(const Vec3& plate_mm) const {
+  return upper_.rotation.transpose() * (plate_mm - upper_.translation_mm);
+}
+
+int UpperCells::cell_of(const Vec3& plate_mm) const {
+  if (base_box_.contains(plate_mm)) return -1;
+  const verify::DesignRecord& d = *design_;
+  const Vec3 g = (to_toy(plate_mm) - d.grid_origin_mm) / d.cell_mm;
+  const double i = std::floor(g.x()), j = std::floor(g.y()), k = std::floor(g.z());
+  if (!(i >= 0 && j >= 0 && k >= 0 && i < d.nx && j < d.ny && k < d.nz)) return -1;
+  const std::size_t c = static_cast<std::size_t>(i) +
+                        static_cast<std::size_t>(d.nx) *
+                            (static_cast<std::size_t>(j) + static_cast<std::size_t>(d.ny) * static_cast<std::size_t>(k));
+  return correctable_[c] ? static_cast<int>(c) : -1;
+}
+
+}  // namespace rolypoly::postprocess
