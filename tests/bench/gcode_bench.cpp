@@ -1,0 +1,171 @@
+// G-code analysis throughput and peak memory of gcode::measure_gcode (issue 7) on a large
+// real file: bunny_576k.stl sliced by prusa-slicer at 150 mm tall (about 84 MB), and the
+// same file four times over, whose peak RSS should be the same (the reader streams in
+// constant memory). Figures, never pass/fail. Throughput is given per wall-clock second
+// and per second of this thread's CPU time: the machine may be shared.
+//
+// The G-code is made on the first run (prusa-slicer, about a minute) and cached in
+// $ROLYPOLY_BENCH_CACHE, else in bench_cache/ beside the binary.
+// Run: build/tests/rolypoly_bench --benchmark_filter=GCode
+#include <benchmark/benchmark.h>
+#include <time.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <string>
+
+#include "gcode/measure.h"
+
+namespace rolypoly {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kBunny = fs::path(ROLYPOLY_SHARED_MESHES_DIR) / "bunny_576k.stl";
+
+fs::path cache_dir() {
+  if (const char* dir = std::getenv("ROLYPOLY_BENCH_CACHE"); dir != nullptr && *dir != '\0')
+    return dir;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return (ec ? fs::current_path() : exe.parent_path()) / "bench_cache";
+}
+
+std::string shell_quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+struct Input {
+  std::optional<fs::path> path;
+  std::string why_not;  // when there is no path
+};
+
+// The bunny stands on its feet (its +Y up), scaled to 150 mm tall, with the project's
+// standard print settings (0.2 mm layers, 2 perimeters, gyroid 20 %) and object labels.
+Input make_bunny_gcode() {
+  const fs::path out = cache_dir() / "bunny_576k_150mm_prusaslicer.gcode";
+  if (fs::exists(out)) return {out, ""};
+  if (!fs::exists(kBunny)) return {std::nullopt, kBunny.string() + " not found"};
+  if (std::system("command -v prusa-slicer >/dev/null 2>&1") != 0)
+    return {std::nullopt, "prusa-slicer is not installed: cannot make the G-code"};
+  std::error_code ec;
+  fs::create_directories(out.parent_path(), ec);
+  const fs::path part = out.string() + ".part";
+  const fs::path log = out.string() + ".log";
+  const std::string command =
+      "prusa-slicer --export-gcode --rotate-x 90 --scale-to-fit 1000,1000,150 --center 125,105"
+      " --layer-height 0.2 --first-layer-height 0.2 --perimeters 2 --fill-pattern gyroid"
+      " --fill-density 20% --gcode-label-objects -o " +
+      shell_quoted(part.string()) + " " + shell_quoted(kBunny.string()) + " >" +
+      shell_quoted(log.string()) + " 2>&1";
+  std::fprintf(stderr, "making %s with prusa-slicer (about a minute)\n", out.c_str());
+  if (std::system(command.c_str()) != 0 || !fs::exists(part))
+    return {std::nullopt, "prusa-slicer failed, see " + log.string()};
+  fs::rename(part, out, ec);  // whole or absent: an interrupted run leaves only .part
+  if (ec) return {std::nullopt, "cannot rename " + part.string() + ": " + ec.message()};
+  return {out, ""};
+}
+
+const Input& bunny_gcode() {
+  static const Input input = make_bunny_gcode();
+  return input;
+}
+
+// The same G-code four times in a row: four times the bytes, the same kind of content.
+const Input& bunny_gcode_x4() {
+  static const Input input = []() -> Input {
+    const Input& one = bunny_gcode();
+    if (!one.path) return one;
+    const fs::path out = cache_dir() / "bunny_576k_150mm_prusaslicer_x4.gcode";
+    if (fs::exists(out) && fs::file_size(out) == 4 * fs::file_size(*one.path)) return {out, ""};
+    const fs::path part = out.string() + ".part";
+    {
+      std::ofstream o(part, std::ios::binary);
+      for (int i = 0; i < 4; ++i) {
+        std::ifstream in(*one.path, std::ios::binary);
+        o << in.rdbuf();
+      }
+      if (!o) return {std::nullopt, "cannot write " + part.string()};
+    }
+    std::error_code ec;
+    fs::rename(part, out, ec);
+    if (ec) return {std::nullopt, "cannot rename " + part.string() + ": " + ec.message()};
+    return {out, ""};
+  }();
+  return input;
+}
+
+// A line of /proc/self/status ("VmHWM:  1234 kB") in MB; -1 when absent.
+double status_mb(const std::string& key) {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind(key, 0) == 0) return std::strtod(line.c_str() + key.size(), nullptr) / 1000.0;
+  return -1.0;
+}
+
+// Linux ≥ 4.0: writing 5 to clear_refs resets VmHWM to the current RSS, so the peak is
+// this benchmark's own. Returns false when the kernel refuses.
+bool reset_peak_rss() {
+  std::ofstream clear("/proc/self/clear_refs");
+  clear << "5";
+  clear.flush();
+  return static_cast<bool>(clear);
+}
+
+double thread_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+void measure_file(benchmark::State& state, const Input& input) {
+  if (!input.path) return state.SkipWithError(input.why_not.c_str());
+  const double bytes = static_cast<double>(fs::file_size(*input.path));
+  const bool reset = reset_peak_rss();
+  const double rss_before_mb = status_mb("VmRSS:");
+  double wall_s = 0.0, cpu_s = 0.0;
+  std::size_t lines = 0;
+  double mass_mm3 = 0.0;
+  for (auto _ : state) {
+    const auto wall0 = std::chrono::steady_clock::now();
+    const double cpu0 = thread_cpu_s();
+    Result<gcode::ExtrusionReport> r = gcode::measure_gcode(*input.path);
+    cpu_s += thread_cpu_s() - cpu0;
+    wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    if (!r) return state.SkipWithError(r.error().message.c_str());
+    lines = r->lines;
+    mass_mm3 = r->model_total.volume.zeroth;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.SetBytesProcessed(static_cast<int64_t>(bytes * n));
+  state.counters["file_MB"] = bytes / 1e6;
+  state.counters["MB_per_s_wall"] = bytes * n / 1e6 / wall_s;
+  state.counters["MB_per_s_cpu"] = bytes * n / 1e6 / cpu_s;
+  state.counters["rss_before_MB"] = rss_before_mb;
+  // With `reset` 0 the peak is the whole process's so far, not this benchmark's.
+  state.counters["peak_rss_MB"] = status_mb("VmHWM:");
+  state.counters["peak_reset"] = reset ? 1 : 0;
+  state.counters["lines"] = static_cast<double>(lines);
+  state.counters["model_mm3"] = mass_mm3;
+}
+
+void BM_GCodeMeasureBunny150mm(benchmark::State& state) { measure_file(state, bunny_gcode()); }
+BENCHMARK(BM_GCodeMeasureBunny150mm)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
+
+void BM_GCodeMeasureBunny150mmFourTimes(benchmark::State& state) {
+  measure_file(state, bunny_gcode_x4());
+}
+BENCHMARK(BM_GCodeMeasureBunny150mmFourTimes)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
+
+}  // namespace
+}  // namespace rolypoly
