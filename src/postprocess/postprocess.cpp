@@ -1,6 +1,7 @@
 #include "postprocess/postprocess.h"
 
 #include <fmt/format.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -137,6 +138,13 @@ ReportEntries report_entries(const verify::VerifyReport& r, const verify::Design
   };
 }
 
+// Not writable for us, or marked read-only for everyone (root may write anyway; the mark
+// still says the user wants the file kept).
+bool writable(const std::filesystem::path& p) {
+  struct stat st {};
+  return ::access(p.c_str(), W_OK) == 0 && ::stat(p.c_str(), &st) == 0 && (st.st_mode & 0222) != 0;
+}
+
 Error write_failure(Error e) {
   e.message = std::string(kWriteFailure) + e.message;
   return e;
@@ -162,7 +170,7 @@ Result<PostprocessResult> postprocess_gcode(const std::filesystem::path& gcode,
     }
     result.notes.push_back("the file has an older rolypoly report that no longer matches it: measured again");
   }
-  if (!options.check_only && ::access(gcode.c_str(), W_OK) != 0)
+  if (!options.check_only && !writable(gcode))
     return make_error(ErrorCode::kIo,
                       std::string(kWriteFailure) + "it is read-only (use --check-only to only report)",
                       gcode.string());
