@@ -142,7 +142,9 @@ class RolyPoly(Script):
 
     def _setting(self, key: str, default: str) -> str:
         value = self.getSettingValueByKey(key)
-        return str(value).strip() if value is not None and str(value).strip() else default
+        # A path pasted from a file manager may come quoted.
+        text = str(value).strip().strip("\"'").strip() if value is not None else ""
+        return text or default
 
     def _find_executable(self) -> Optional[str]:
         name = os.path.expanduser(self._setting("rolypoly_path", "rolypoly"))
