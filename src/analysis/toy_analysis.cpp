@@ -82,13 +82,15 @@ Result<design::BaseTessellation> refine_base_for_flat_spots(
   if (d.upper.peg.present)
     peg = design::PegOnBase{d.upper.peg.center_mm + d.shift_mm, d.upper.peg.radius_mm,
                             d.upper.peg.height_mm};
-  Result<mesh::TriangleMesh> base = design::base_mesh(d.base, peg, f.tessellation);
+  Result<mesh::TriangleMesh> base =
+      design::base_mesh(d.base, peg, f.tessellation, design::cavity_in_base(d.pocket));
   if (!base) return base.error();
   d.base_toy = std::move(*base);
   const double rho = s.material.density_g_cm3 / 1000.0;
   const mass::Moments base_volume = mass::solid_moments(d.base_toy);
   d.base_volume_mm3 = base_volume.zeroth;
-  d.check = design::check_toy(moments_of(d.check.upper), rho * base_volume, d.base,
+  d.check = design::check_toy(moments_of(d.check.upper),
+                              rho * base_volume + design::weight_moments(d.pocket), d.base,
                               d.upper.footprint_radius_mm);
   const double stall = stall_tilt_deg(tessellated_meridian(d.base, f.tessellation), c);
   d.notes.push_back(fmt::format(

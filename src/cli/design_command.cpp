@@ -15,8 +15,10 @@
 #include "design/design_toy.h"
 #include "design/orientation.h"
 #include "design/upper_part.h"
+#include "design/weight_pocket.h"
 #include "mesh/mesh_reader.h"
 #include "mesh/validate.h"
+#include "cli/design_slicer_loop.h"
 #include "report/design_record.h"
 #include "report/toy_report.h"
 
@@ -44,7 +46,9 @@ struct DesignArgs {
   std::vector<double> weights;
   double margin = 0.9;
   double cell_mm = 0.0;
+  std::string weight_pocket;  // --weight-pocket SPEC, empty: none
   bool margin_given = false;  // --margin on the command line: never changed for the user
+  SlicerLoopOptions slicer;   // --slicer: fit the infill to a real slicer's G-code
   bool json = false;
   bool quiet = false;
 };
@@ -69,8 +73,15 @@ void print_summary(const design::Design& d, const report::DesignInputs& in, cons
   fmt::print("  density map   {}{}\n", s.density.name, s.density.measured ? "" : " — UNMEASURED: nominal % taken as real");
   fmt::print("  upper part U  height {:.1f} mm, footprint radius {:.1f} mm, mass {:.1f} g{}\n", d.upper.height_mm,
              d.upper.footprint_radius_mm, c.upper.mass_g, d.upper.peg.present ? ", with socket" : "");
-  fmt::print("  base L        a = {:.5f} /mm, r = {:.2f} mm, height {:.2f} mm, mass {:.1f} g (solid)\n",
-             d.base.a_per_mm, d.base.radius_mm, d.base.height_mm(), c.base.mass_g);
+  fmt::print("  base L        a = {:.5f} /mm, r = {:.2f} mm, height {:.2f} mm, mass {:.1f} g ({})\n",
+             d.base.a_per_mm, d.base.radius_mm, d.base.height_mm(), c.base.mass_g,
+             d.pocket ? "solid, with the weight" : "solid");
+  if (d.pocket)
+    fmt::print("  weight        {}: {:.2f} g in a {:.2f} mm × {:.2f} mm cavity, floor at z = {:.2f} mm; "
+               "{} at plate z {:.2f} mm (rolypoly postprocess inserts it)\n",
+               d.pocket->weight.name, d.pocket->weight.mass_g(), 2 * d.pocket->cavity_radius_mm,
+               d.pocket->cavity_height_mm, d.pocket->bottom_z_mm, s.printer.pause_gcode,
+               d.pocket->closing_plate_z_mm(d.base));
   fmt::print("  infill        {} level(s):", d.levels.size());
   for (const auto& level : d.levels)
     fmt::print(" {:.1f} % ({:.0f} mm³)", level.nominal_percent, level.infill_volume_mm3);
@@ -159,6 +170,11 @@ int run_design(const DesignArgs& a) {
   s.margin = a.margin;
   s.cell_mm = a.cell_mm;
   if (a.weights.size() == 3) s.weights = {a.weights[0], a.weights[1], a.weights[2]};
+  if (!a.weight_pocket.empty()) {
+    Result<design::WeightSpec> weight = design::parse_weight_spec(a.weight_pocket);
+    if (!weight) return fail(weight.error());
+    s.weight = *weight;
+  }
   if (!s.density.measured)
     term.warning(fmt::format("density profile \"{}\" is unmeasured: nominal infill % is taken as the real "
                              "volume fraction", s.density.name));
@@ -228,7 +244,13 @@ int run_design(const DesignArgs& a) {
   const std::filesystem::path folder =
       a.output.empty() ? std::filesystem::path(std::filesystem::path(a.mesh).stem().string() + "_toy")
                        : std::filesystem::path(a.output);
-  if (Status w = report::write_design_folder(d, in, valid.report, folder); !w) {
+  if (!a.slicer.slicer.empty()) {
+    Result<SlicerLoopResult> loop = fit_design_to_slicer(d, in, valid.report, folder, a.slicer, term);
+    if (!loop) {
+      term.error(loop.error(), "the design folder holds the last round that was written");
+      return exit_code_for(loop.error().code);
+    }
+  } else if (Status w = report::write_design_folder(d, in, valid.report, folder); !w) {
     term.error(w.error());
     return kExitOutput;
   }
@@ -289,6 +311,24 @@ void add_design_command(CLI::App& app, CommandContext& context) {
                             ->check(CLI::Range(0.1, 1.0))->capture_default_str();
   cmd->add_option("--cell-size", args->cell_mm, "Region grid cell, mm (default: from the size)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--weight-pocket", args->weight_pocket,
+                  "A weight in a cavity of the base, put in during a pause of the print (the printer "
+                  "profile's pause_gcode, inserted by rolypoly postprocess): steel-ball:DIAMETER_MM "
+                  "(7.85 g/cm³), coins:DIAMETER_MM:THICKNESS_MM:COUNT:MASS_G (mass of one coin), or " +
+                      design::standard_weight_names());
+  cmd->add_option("--slicer", args->slicer.slicer,
+                  "Fit the infill to a real slicer: slice with prusa-slicer or cura-engine, measure the G-code, "
+                  "re-solve the infill with the measured material, repeat until the as-sliced centre of mass "
+                  "meets the axis");
+  cmd->add_option("--slicer-rounds", args->slicer.max_rounds, "Most slicing rounds for --slicer")
+      ->check(CLI::Range(1, 10))
+      ->capture_default_str();
+  cmd->add_option("--slicer-tolerance", args->slicer.tolerance_mm,
+                  "As-sliced distance of the centre of mass from the axis to reach, mm")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--slicer-program", args->slicer.program, "The slicer binary (default: on PATH)");
+  cmd->add_option("--slicer-config", args->slicer.config, "PrusaSlicer: an .ini to --load (printer, filament)");
   cmd->add_flag("--json", args->json, "Print the design record as JSON on stdout");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress or notes on stderr");
   cmd->callback([args, margin, &context] {

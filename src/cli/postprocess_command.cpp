@@ -17,6 +17,7 @@
 #include "cli/terminal.h"
 #include "postprocess/design_lookup.h"
 #include "postprocess/postprocess.h"
+#include "postprocess/weight_pause.h"
 
 namespace rolypoly::cli {
 namespace {
@@ -88,7 +89,11 @@ void run(const PostprocessArgs& args, CommandContext& context) {
   options.read.bead_below_nozzle = true;
   options.design_label = design_path->string();
   options.version = ROLYPOLY_VERSION;
-  auto result = postprocess::postprocess_gcode(gcode, *design, options, terminal.progress());
+  // A weight pocket's pause goes in first, so that the report covers it (postprocess/weight_pause.h).
+  auto result = postprocess::postprocess_with_weight_pause(
+      gcode, *design, options.check_only, [&](const std::filesystem::path& file) {
+        return postprocess::postprocess_gcode(file, *design, options, terminal.progress());
+      });
   terminal.finish_progress();
   if (!result) {
     const Error& e = result.error();

@@ -1,6 +1,7 @@
 #include "design/base_mesh.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 
 #include "design/upper_part.h"
@@ -9,7 +10,8 @@
 namespace rolypoly::design {
 
 Result<mesh::TriangleMesh> base_mesh(const BaseShape& shape, const std::optional<PegOnBase>& peg,
-                                     const BaseTessellation& tess) {
+                                     const BaseTessellation& tess,
+                                     const std::optional<CavityInBase>& cavity) {
   assert(shape.a_per_mm > 0 && shape.radius_mm > 0);
   const double a = shape.a_per_mm, r = shape.radius_mm, h = shape.height_mm();
   const double rim_slope = std::atan(2 * a * r);
@@ -67,6 +69,15 @@ Result<mesh::TriangleMesh> base_mesh(const BaseShape& shape, const std::optional
       m.triangles.push_back({b0, t1, t0});
       m.triangles.push_back({center, t0, t1});
     }
+  }
+  if (cavity) {
+    assert(cavity->radius_mm > 0 && cavity->z0_mm < cavity->z1_mm && cavity->z1_mm < h);
+    // The void's boundary faces into the void: a cylinder with every triangle reversed.
+    const mesh::TriangleMesh c =
+        cylinder_mesh(Vec2::Zero(), cavity->radius_mm, cavity->z0_mm, cavity->z1_mm, cavity->segments);
+    const auto first = static_cast<std::uint32_t>(m.vertices.size());
+    m.vertices.insert(m.vertices.end(), c.vertices.begin(), c.vertices.end());
+    for (const auto& t : c.triangles) m.triangles.push_back({first + t[0], first + t[2], first + t[1]});
   }
   return m;
 }

@@ -136,26 +136,76 @@ Result<Design> design_toy(const PreparedUpper& upper, const DesignSettings& s, c
   // The closed forms of Phase 2 and the tessellated meshes the toy is verified on differ
   // by a few parts in 10⁵; the limit is tightened by that difference until the verified
   // toy meets the margin the user asked for.
+  // A weight's pocket depends on the base's curvature (how low a wall allows it): each round
+  // places it in the last round's base, so Phase 2 sees it as a fixed mass on the axis, and
+  // the base must be tall enough for it. The alternation settles both together.
+  const double pocket_wall = pocket_wall_mm(s.print.wall_thickness_mm(), s.print.top_thickness_mm(),
+                                            s.print.bottom_thickness_mm());
+  const double base_min_height = limits.min_height_mm;
   const Design start = d;
   for (int pass = 0; pass < 4; ++pass) {
     d = start;
     std::vector<double> phi(regions.size(), phi_min);
     BaseFit fit;
     Vec2 shift = Vec2::Zero();
+    std::optional<WeightPocket> pocket;
+    double pocket_a = 1e-4;  // curvature the pocket was last placed for: first, nearly flat
     for (d.rounds = 1; d.rounds <= s.max_rounds; ++d.rounds) {
       report_progress(progress, "optimising", static_cast<double>(d.rounds) / s.max_rounds);
       const UpperPart summary = summarize_upper(movable_mass_u, regions, phi, rho, upper);
-      Result<BaseFit> next = fit_base(summary, s.material.density_g_cm3, s.weights, limits);
-      if (!next) return next.error();
+      AxisMass extra;
+      if (s.weight) {
+        const double least = least_base_height_mm(pocket_a, *s.weight, pocket_wall);
+        limits.min_height_mm = std::max(base_min_height, least * (1.0 + 1e-9));
+        WeightPocket provisional;
+        if (pocket) {
+          provisional = *pocket;
+        } else {
+          Result<WeightPocket> flat = place_pocket(*s.weight, BaseShape{pocket_a, std::sqrt(least / pocket_a)},
+                                                   pocket_wall);
+          if (!flat) return flat.error();
+          provisional = *flat;
+        }
+        const mass::Moments net = pocket_mass_moments(provisional, rho);
+        if (!(net.zeroth > 0) || !(net.first.z() >= 0))
+          return make_error(ErrorCode::kInfeasible,
+                            fmt::format("the weight {} ({:.2f} g) is not heavier than the plastic its "
+                                        "cavity removes ({:.2f} g): it cannot lower the centre of mass; use "
+                                        "a denser weight (steel, coins)",
+                                        s.weight->name, s.weight->mass_g(),
+                                        s.weight->mass_g() - net.zeroth));
+        extra = {net.zeroth, net.first.z()};
+      }
+      Result<BaseFit> next = fit_base(summary, s.material.density_g_cm3, s.weights, limits, extra);
+      if (!next) {
+        if (!s.weight || next.error().code != ErrorCode::kInfeasible) return next.error();
+        Error e = next.error();
+        e.message += fmt::format(" (the pocket for {} needs a base at least {:.1f} mm high: a smaller "
+                                 "weight needs less)", s.weight->name, limits.min_height_mm);
+        return e;
+      }
       const double h = next->shape.height_mm();
-      Result<mesh::TriangleMesh> plain_base = base_mesh(next->shape, std::nullopt);
+      if (s.weight) {
+        Result<WeightPocket> placed = place_pocket(*s.weight, next->shape, pocket_wall);
+        pocket_a = next->shape.a_per_mm;
+        if (!placed) {
+          // Phase 2 kept the last round's least height, and the curvature has changed since:
+          // raise the least height for this curvature and go round again.
+          if (d.rounds == s.max_rounds) return placed.error();
+          fit = *next;
+          continue;
+        }
+        pocket = *placed;
+      }
+      Result<mesh::TriangleMesh> plain_base =
+          base_mesh(next->shape, std::nullopt, {}, cavity_in_base(pocket));
       if (!plain_base) return plain_base.error();
 
       InfillProblem problem;
       const Vec3 lift(0, 0, h);
       for (const mass::Moments& r : regions) problem.region_volumes.push_back(r.translated(lift));
       problem.movable_fixed_mass = movable_mass_u.translated(lift);
-      problem.base_fixed_mass = rho * mass::solid_moments(*plain_base);
+      problem.base_fixed_mass = rho * mass::solid_moments(*plain_base) + weight_moments(pocket);
       problem.density_g_mm3 = rho;
       problem.min_fraction = phi_min;
       problem.max_fraction = phi_max;
@@ -175,6 +225,16 @@ Result<Design> design_toy(const PreparedUpper& upper, const DesignSettings& s, c
     d.base = fit.shape;
     d.base_fit = fit;
     d.shift_mm = shift;
+    if (s.weight) {
+      Result<WeightPocket> placed = place_pocket(*s.weight, d.base, pocket_wall);
+      if (!placed) return placed.error();
+      d.pocket = *placed;
+      d.notes.push_back(fmt::format(
+          "weight pocket: {} ({:.2f} g) in a {:.2f} mm × {:.2f} mm cavity at z {:.2f}–{:.2f} mm; pause "
+          "the print of L at plate z {:.2f} mm to put it in",
+          s.weight->name, s.weight->mass_g(), 2 * d.pocket->cavity_radius_mm, d.pocket->cavity_height_mm,
+          d.pocket->bottom_z_mm, d.pocket->top_z_mm(), d.pocket->closing_plate_z_mm(d.base)));
+    }
     if (shift.norm() > 1e-9)
       d.notes.push_back(fmt::format("no infill puts the centre of mass on the axis: U is shifted {:.2f} mm "
                                     "({:+.2f}, {:+.2f}) mm on the base", shift.norm(), shift.x(), shift.y()));
@@ -207,12 +267,12 @@ Result<Design> design_toy(const PreparedUpper& upper, const DesignSettings& s, c
     for (Vec3& p : d.upper_toy.vertices) p += to_toy;
     std::optional<PegOnBase> peg;
     if (upper.peg.present) peg = PegOnBase{upper.peg.center_mm + shift, upper.peg.radius_mm, upper.peg.height_mm};
-    Result<mesh::TriangleMesh> base = base_mesh(d.base, peg);
+    Result<mesh::TriangleMesh> base = base_mesh(d.base, peg, {}, cavity_in_base(d.pocket));
     if (!base) return base.error();
     d.base_toy = std::move(*base);
     const mass::Moments base_volume = mass::solid_moments(d.base_toy);
     d.base_volume_mm3 = base_volume.zeroth;
-    d.check = check_toy(rho * upper_volume.translated(to_toy), rho * base_volume, d.base,
+    d.check = check_toy(rho * upper_volume.translated(to_toy), rho * base_volume + weight_moments(d.pocket), d.base,
                         upper.footprint_radius_mm);
     if (upper.footprint_radius_mm > d.base.radius_mm + 1e-9)
       d.notes.push_back(fmt::format("U's footprint ({:.1f} mm radius) overhangs the base's rim ({:.1f} mm)",

@@ -12,6 +12,7 @@
 #include "design/fit_base.h"
 #include "design/toy_check.h"
 #include "design/upper_part.h"
+#include "design/weight_pocket.h"
 #include "mass/grid.h"
 #include "mesh/triangle_mesh.h"
 #include "print_model/profiles.h"
@@ -30,6 +31,7 @@ struct DesignSettings {
   double cell_mm = 0.0;              // region grid cell; 0: from the toy's size
   double lattice_mm = 0.0;           // infill sampling lattice; 0: from the toy's size
   int max_rounds = 30;
+  std::optional<WeightSpec> weight;  // a weight in a pocket of L (--weight-pocket)
 };
 
 struct InfillLevel {
@@ -55,13 +57,16 @@ struct Design {
   double upper_volume_mm3 = 0.0;
   double base_volume_mm3 = 0.0;
   double lattice_mm = 0.0;
+  std::optional<WeightPocket> pocket;  // the weight's cavity in L, placed for `base`
   int rounds = 0;                    // Phase 1 / Phase 2 alternations
   ToyCheck check;
   std::vector<std::string> notes;
 };
 
 // Preconditions: upper.mesh is a closed solid; settings profiles are valid.
-// Fails with kInfeasible when no base meets the constraints (message says what to change).
+// Fails with kInfeasible when no base meets the constraints, or L cannot hold the weight
+// (message says what to change). With a weight, both phases and the check count it and the
+// plastic its cavity removes; base_toy has the cavity.
 Result<Design> design_toy(const PreparedUpper& upper, const DesignSettings& settings,
                           const ProgressFn& progress = {});
 

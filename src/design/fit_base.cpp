@@ -9,6 +9,7 @@
 #include <numbers>
 #include <queue>
 #include <string>
+#include <utility>
 #include <vector>
 
 // Why the answer is the global optimum.
@@ -43,6 +44,20 @@
 // computed in round-to-nearest double and widened by 1e-12 relative, far above the rounding.
 // Last, the minimiser is located exactly on its active constraint curve (polish()), which can
 // only lower the value.
+//
+// With a fixed extra mass m_e ≥ 0 in L at height z_e ≥ 0 (a weight in a pocket), two of the
+// facts above still hold and one does not. In (r, h): h·c_M(h) grows with h at fixed r (the
+// derivative's numerator is a sum of non-negative terms when m_e z_e ≥ 0), so q grows with t at
+// fixed r; and q = 2h·c_M/r² falls with r at fixed h (L's added mass m_L' = 2m_L/r pulls c_M
+// towards 2h/3, which moves c_M by less than 2c_M/r since m_L·2h/3 ≤ M·c_M), so the tallest
+// base at the margin, h_q(r), grows with r. But q need not fall with r at fixed t: a weight
+// low in L makes c_M/r rise as L's own mass takes over. So with m_e > 0 the search uses only
+// the (r, h) facts: over r ∈ [r0, r1] the margin curve T(r) = 2h_q(r)/r lies in
+// [2h_q(r0)/r1, 2h_q(r1)/r0] (or, where the interval enclosure of ∂q/∂r over that band has
+// one sign, T is monotone and its ends bound it exactly), and q over a box is at least q at
+// (r1, h = t0·r0/2). These bounds are looser, never wrong; without a weight the search is
+// exactly the one above. The
+// domain's top t ≤ √(3·margin·(1 + m_e/m_U)) follows from c_M ≥ (2h/3)·m_U/(m_U + m_e).
 
 namespace rolypoly::design {
 namespace {
@@ -119,6 +134,9 @@ struct Model {
   double margin;
   double min_height_mm;
   double max_height_mm;
+  double extra_mass_g = 0.0;      // m_e, fixed in L on the axis
+  double extra_moment_g_mm = 0.0;  // m_e z_e
+  bool has_extra() const { return extra_mass_g > 0.0 || extra_moment_g_mm > 0.0; }
 };
 
 template <class T>
@@ -131,8 +149,8 @@ template <class T>
 Terms<T> evaluate(const T& r, const T& t, const Model& m) {
   const T h = 0.5 * t * r;                                          // a r², eq. 9
   const T mass_l = (0.25 * kPi * m.density_g_mm3) * t * r * r * r;  // ½ρπ a r⁴, eq. 11
-  const T cm = (m.mass_u_g * (m.c0_mm + h) + mass_l * ((2.0 / 3.0) * h)) /
-               (m.mass_u_g + mass_l);  // eqs. 10, 12, 13
+  const T cm = (m.mass_u_g * (m.c0_mm + h) + mass_l * ((2.0 / 3.0) * h) + m.extra_moment_g_mm) /
+               (m.mass_u_g + mass_l + m.extra_mass_g);  // eqs. 10, 12, 13, with the extra mass
   Terms<T> out{
       .mass_ratio = mass_l * (1.0 / m.mass_u_g),
       .shape = sqr(r - m.r_u_mm) * (1.0 / (m.r_u_mm * m.r_u_mm)),  // eq. 16
@@ -149,16 +167,17 @@ Terms<T> evaluate(const T& r, const T& t, const Model& m) {
 }
 
 // Largest base height h with 2a·c_M ≤ margin at radius r: the positive root of
-//   (k/3) h³ + m_U h² + (m_U c_U⁰ − margin r² k/4) h − margin r² m_U/2 = 0,   k = ρπr²,
-// which is (h·c_M(h) − margin r²/2)(m_U + kh/2) (eq. 14 with the margin). The cubic is negative
-// at 0 and convex for h ≥ 0; Newton from an upper bound descends monotonically to the root.
+//   (k/3) h³ + m_U h² + (m_U c_U⁰ + m_e z_e − margin r² k/4) h − margin r² (m_U + m_e)/2 = 0,
+// k = ρπr², which is (h·c_M(h) − margin r²/2)(m_U + m_e + kh/2) (eq. 14 with the margin and the
+// extra mass). The cubic is negative at 0 and convex for h ≥ 0; Newton from an upper bound
+// descends monotonically to the root.
 double max_height_for_margin(double r, const Model& m) {
   const double k = kPi * m.density_g_mm3 * r * r;
   const double mu = m.mass_u_g;
-  const double c1 = mu * m.c0_mm - m.margin * r * r * k / 4.0;
-  const double c0 = -m.margin * r * r * mu / 2.0;
-  // c_M ≥ c_L = 2h/3 gives h·c_M ≥ 2h²/3: the root is at most r·√(3·margin)/2.
-  double h = r * std::sqrt(3.0 * m.margin) / 2.0;
+  const double c1 = mu * m.c0_mm + m.extra_moment_g_mm - m.margin * r * r * k / 4.0;
+  const double c0 = -m.margin * r * r * (mu + m.extra_mass_g) / 2.0;
+  // c_M ≥ (2h/3)·m_U/(m_U + m_e): the root is at most r·√(3·margin·(1 + m_e/m_U))/2.
+  double h = r * std::sqrt(3.0 * m.margin * (1.0 + m.extra_mass_g / mu)) / 2.0;
   for (int i = 0; i < 100; ++i) {
     const double g = ((k / 3.0 * h + mu) * h + c1) * h + c0;
     const double dg = (k * h + 2.0 * mu) * h + c1;
@@ -220,22 +239,28 @@ class Search {
   bool prepare(Box& b) {
     const Model& m = m_;
     if (b.curve != Curve::kNone) {
-      const double g0 = curve_t(b.curve, b.r0), g1 = curve_t(b.curve, b.r1);
-      b.t0 = std::min(g0, g1);
-      b.t1 = std::max(g0, g1);
+      if (b.curve == Curve::kMargin) {
+        const std::pair<double, double> range = margin_t_range(b.r0, b.r1);
+        b.t0 = range.first;
+        b.t1 = range.second;
+      } else {
+        const double g0 = curve_t(b.curve, b.r0), g1 = curve_t(b.curve, b.r1);
+        b.t0 = std::min(g0, g1);
+        b.t1 = std::max(g0, g1);
+      }
       offer_boundary(0.5 * (b.r0 + b.r1), b.t0, b.t1);
       bound_curve(b);
       return true;
     }
-    b.t1 =
-        std::min({b.t1, max_t_for_margin(b.r1, m) * (1.0 + 1e-12), 2.0 * m.max_height_mm / b.r0});
+    const std::pair<double, double> margin_range = margin_t_range(b.r0, b.r1);
+    b.t1 = std::min({b.t1, margin_range.second * (1.0 + 1e-12), 2.0 * m.max_height_mm / b.r0});
     b.t0 = std::max(b.t0, 2.0 * m.min_height_mm / b.r1);
     if (b.t0 > b.t1) return false;
     const double rc = 0.5 * (b.r0 + b.r1);
     {
       offer(rc, 0.5 * (b.t0 + b.t1));
-      const double t_margin_r0 = max_t_for_margin(b.r0, m);
-      const bool all_feasible = b.t1 <= std::min(t_margin_r0, 2.0 * m.max_height_mm / b.r1) &&
+      const double t_margin_r0 = max_t_for_margin(b.r0, m);  // at r0 itself: exact
+      const bool all_feasible = b.t1 <= std::min(margin_range.first, 2.0 * m.max_height_mm / b.r1) &&
                                 b.t0 >= 2.0 * m.min_height_mm / b.r0;
       if (!all_feasible) offer_boundary(rc, b.t0, b.t1);
       const Dual<Interval> f = objective_over(b);
@@ -243,14 +268,14 @@ class Search {
       // on the constraint curve that bounds t on that side, if one curve does so for every r
       // in the box: collapse the box onto that curve.
       if (f.dt.hi < 0.0) {
-        const double t_margin_r1 = max_t_for_margin(b.r1, m);
         const double t_height_r0 = 2.0 * m.max_height_mm / b.r0;
         const double t_height_r1 = 2.0 * m.max_height_mm / b.r1;
         const double t_floor_r0 = std::max(b.t0, 2.0 * m.min_height_mm / b.r0);
-        if (t_margin_r1 <= std::min(b.t1, t_height_r1) && t_margin_r0 >= t_floor_r0) {
-          b.curve = Curve::kMargin;  // T(r) is increasing, below the height limit up to r1
-          b.t0 = t_margin_r0;
-          b.t1 = t_margin_r1;
+        if (margin_range.second <= std::min(b.t1, t_height_r1) &&
+            margin_range.first >= t_floor_r0) {
+          b.curve = Curve::kMargin;  // T(r) within the box, below the height limit up to r1
+          b.t0 = margin_range.first;
+          b.t1 = margin_range.second;
         } else if (t_height_r0 <= std::min(b.t1, t_margin_r0) && t_height_r1 >= t_floor_r0) {
           b.curve = Curve::kMaxHeight;  // 2h_max/r is decreasing, below T(r) from r0 on
           b.t0 = t_height_r1;
@@ -273,6 +298,21 @@ class Search {
     offer_boundary(rc, b.t0, b.t1);
     bound_curve(b);
     return true;
+  }
+
+  // An enclosure of the margin curve T(r) over [r0, r1] (see the top of the file). With extra
+  // mass, T′ = −q_r/q_t (q_t > 0): where the interval enclosure of q_r over the band has one
+  // sign, T is monotone there and its ends are exact; elsewhere the (r, h) bounds hold.
+  std::pair<double, double> margin_t_range(double r0, double r1) {
+    const double t_r0 = max_t_for_margin(r0, m_), t_r1 = max_t_for_margin(r1, m_);
+    if (!m_.has_extra()) return {t_r0, t_r1};
+    const double lo = 2.0 * max_height_for_margin(r0, m_) / r1;
+    const double hi = 2.0 * max_height_for_margin(r1, m_) / r0;
+    const Box band{r0, r1, lo, hi, 0.0, 0, Curve::kNone};
+    const Interval q_r = terms_over(band).q.dr;
+    if (q_r.hi <= 0.0) return {t_r0, t_r1};
+    if (q_r.lo >= 0.0) return {t_r1, t_r0};
+    return {lo, hi};
   }
 
   double curve_t(Curve curve, double r) const {
@@ -308,7 +348,9 @@ class Search {
         (b.r0 <= m.r_u_mm && m.r_u_mm <= b.r1)
             ? 0.0
             : std::min(evaluate(b.r0, b.t0, m).shape, evaluate(b.r1, b.t0, m).shape);
-    const double q_lo = evaluate(b.r1, b.t0, m).q;
+    // q falls with r at fixed t without extra mass; with it, only at fixed h (top of the file).
+    const double q_lo = m.has_extra() ? evaluate(b.r1, b.t0 * b.r0 / b.r1, m).q
+                                      : evaluate(b.r1, b.t0, m).q;
     const double stability_lo = q_lo / (1.0 + 0.5 * b.t1 * b.t1);
     const double amplitude_lo = 0.5 * kPi - std::atan(b.t1);
     return mass_lo + m.weights.shape * shape_lo + m.weights.stability * stability_lo +
@@ -516,7 +558,7 @@ bool non_negative_finite(double x) { return std::isfinite(x) && x >= 0.0; }
 }  // namespace
 
 Result<BaseFit> fit_base(const UpperPart& upper, double density_g_cm3, const BaseWeights& weights,
-                         const BaseLimits& limits) {
+                         const BaseLimits& limits, const AxisMass& extra) {
   if (!positive_finite(upper.mass_g) || !positive_finite(upper.centroid_above_interface_mm) ||
       !positive_finite(upper.footprint_radius_mm)) {
     return make_error(ErrorCode::kInvalidArgument,
@@ -536,6 +578,11 @@ Result<BaseFit> fit_base(const UpperPart& upper, double density_g_cm3, const Bas
       !positive_finite(limits.margin) || limits.margin > 1.0) {
     return make_error(ErrorCode::kInvalidArgument,
                       "the base limits need positive radii and heights and a margin in (0, 1]");
+  }
+  if (!non_negative_finite(extra.mass_g) || !non_negative_finite(extra.moment_g_mm)) {
+    return make_error(ErrorCode::kInvalidArgument,
+                      "the extra mass in the base must weigh more than the plastic it replaces and "
+                      "sit above the floor (mass and moment not negative)");
   }
   if (limits.max_radius_mm < limits.min_radius_mm) {
     return make_error(ErrorCode::kInfeasible,
@@ -557,7 +604,9 @@ Result<BaseFit> fit_base(const UpperPart& upper, double density_g_cm3, const Bas
                     weights,
                     limits.margin,
                     limits.min_height_mm,
-                    limits.max_total_height_mm};
+                    limits.max_total_height_mm,
+                    extra.mass_g,
+                    extra.moment_g_mm};
   // The tallest base that keeps the margin grows with the radius (see the top of this file):
   // if the widest one allowed cannot even reach the minimum height, nothing can.
   const double best_height = max_height_for_margin(limits.max_radius_mm, model);
@@ -573,7 +622,7 @@ Result<BaseFit> fit_base(const UpperPart& upper, double density_g_cm3, const Bas
   }
 
   Search search(model, limits.min_radius_mm, limits.max_radius_mm);
-  const double t_top = std::sqrt(3.0 * limits.margin);
+  const double t_top = std::sqrt(3.0 * limits.margin * (1.0 + extra.mass_g / upper.mass_g));
   constexpr double kTolerance = 1e-10;          // on eq. 23, whose terms are O(1)
   constexpr std::size_t kMaxBoxes = 2'000'000;  // a safety net; the gap says if it was hit
   search.run(t_top, kTolerance, kMaxBoxes);

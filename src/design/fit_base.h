@@ -34,6 +34,14 @@ struct BaseLimits {
   double min_height_mm = 2.0;
 };
 
+// A fixed mass inside L on the axis that does not scale with L's shape: a weight in a pocket
+// less the plastic its cavity removes (weight_pocket.h). The certificate needs mass_g ≥ 0 and
+// moment_g_mm ≥ 0 (the mass at or above the floor); see the top of fit_base.cpp.
+struct AxisMass {
+  double mass_g = 0.0;
+  double moment_g_mm = 0.0;  // mass × height of its centre above the floor, toy frame
+};
+
 struct BaseFit {
   BaseShape shape;
   double objective = 0.0;       // value of eq. 23 at shape
@@ -51,11 +59,13 @@ struct BaseFit {
 
 // Minimises eq. 23 over (a, r):
 //   m_L/m_U + λ_S (r_u − r)²/r_u² + λ_P c_M/(1/(2a) + a r²) + λ_D arccot(2ar),
-// with c_M from eq. 13 (c_U = c_U⁰ + a r²), subject to 2a·c_M ≤ margin and
-// min_radius ≤ r ≤ max_radius, min_height ≤ a r² ≤ max_total_height.
-// Errors: kInvalidArgument for non-positive or non-finite inputs (margin must be in (0, 1]);
-// kInfeasible, saying what to change, when no (a, r) meets the constraints.
+// with c_M from eq. 13 (c_U = c_U⁰ + a r²) and `extra` in L's mass and moment, subject to
+// 2a·c_M ≤ margin and min_radius ≤ r ≤ max_radius, min_height ≤ a r² ≤ max_total_height.
+// m_L in the first term is the paraboloid's plastic alone: `extra` would add a constant.
+// Errors: kInvalidArgument for non-positive or non-finite inputs (margin must be in (0, 1],
+// extra's mass and moment not negative); kInfeasible, saying what to change, when no (a, r)
+// meets the constraints.
 Result<BaseFit> fit_base(const UpperPart& upper, double density_g_cm3, const BaseWeights& weights,
-                         const BaseLimits& limits);
+                         const BaseLimits& limits, const AxisMass& extra = {});
 
 }  // namespace rolypoly::design

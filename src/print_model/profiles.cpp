@@ -135,7 +135,17 @@ Result<PrinterProfile> parse_printer(std::string_view text, std::string_view nam
     if (!v) return v.error();
     *field = *v;
   }
+  p.pause_gcode = text_field(*doc, "pause_gcode", p.pause_gcode);
+  if (!is_known_pause_gcode(p.pause_gcode))
+    return make_error(ErrorCode::kParse,
+                      "\"pause_gcode\" must be one of M601, M600, M0, M1, M25, M226, not \"" +
+                          p.pause_gcode + "\"",
+                      std::string(name));
   return p;
+}
+
+bool is_known_pause_gcode(std::string_view c) {
+  return c == "M601" || c == "M600" || c == "M0" || c == "M1" || c == "M25" || c == "M226";
 }
 
 Result<PrintProfile> parse_print(std::string_view text, std::string_view name) {

@@ -25,7 +25,14 @@ struct PrinterProfile {
   double bed_y_mm = 0.0;
   double max_height_mm = 0.0;
   double nozzle_mm = 0.4;
+  // The firmware's pause that waits for the user (a weight pocket, weight_pocket.h):
+  // M601 (Prusa firmware, Buddy), M600 (filament change, Marlin with ADVANCED_PAUSE_FEATURE),
+  // M0/M1 (Marlin with an LCD: "click to resume", e.g. Creality's stock Ender-3), M25, M226.
+  std::string pause_gcode = "M601";
 };
+
+// The pause commands a printer profile may name (PrinterProfile::pause_gcode).
+bool is_known_pause_gcode(std::string_view command);
 
 struct PrintProfile {
   std::string id;

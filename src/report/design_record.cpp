@@ -26,6 +26,31 @@ json mass_json(const mass::MassProperties& p) {
           {"inertia_g_mm2", mat(p.inertia_g_mm2)}};
 }
 
+// The weight pocket (issue 4, item 3): what goes in, where the cavity is (toy frame), and the
+// plate z of L's layer that closes it, before which the G-code pauses.
+json pocket_json(const design::Design& d, const design::DesignSettings& s) {
+  if (!d.pocket) return nullptr;
+  const design::WeightPocket& p = *d.pocket;
+  return {{"kind", design::to_string(p.weight.kind)},
+          {"name", p.weight.name},
+          {"weight_mass_g", p.weight.mass_g()},
+          {"item_mass_g", p.weight.item_mass_g},
+          {"count", p.weight.count},
+          {"diameter_mm", p.weight.diameter_mm},
+          {"thickness_mm", p.weight.thickness_mm},
+          {"stack_height_mm", p.weight.stack_height_mm()},
+          {"weight_center_mm", vec(Vec3(0, 0, p.weight_center_z_mm()))},
+          {"wall_mm", p.wall_mm},
+          {"cavity",
+           {{"radius_mm", p.cavity_radius_mm},
+            {"height_mm", p.cavity_height_mm},
+            {"bounds_min_mm", vec(Vec3(-p.cavity_radius_mm, -p.cavity_radius_mm, p.bottom_z_mm))},
+            {"bounds_max_mm", vec(Vec3(p.cavity_radius_mm, p.cavity_radius_mm, p.top_z_mm()))}}},
+          {"closing_plate_z_mm", p.closing_plate_z_mm(d.base)},
+          {"pause_gcode", s.printer.pause_gcode},
+          {"frame", "cavity in the toy frame; L prints flipped, plate z = base height − toy z"}};
+}
+
 }  // namespace
 
 std::string DesignFiles::region_stl(const design::InfillLevel& level) const {
@@ -71,7 +96,8 @@ json design_json(const design::Design& d, const DesignInputs& in, const mesh::Va
           {"bottom_thickness_mm", s.print.bottom_thickness_mm()}}},
         {"printer",
          {{"id", s.printer.id}, {"name", s.printer.name}, {"bed_x_mm", s.printer.bed_x_mm},
-          {"bed_y_mm", s.printer.bed_y_mm}, {"max_height_mm", s.printer.max_height_mm}}},
+          {"bed_y_mm", s.printer.bed_y_mm}, {"max_height_mm", s.printer.max_height_mm},
+          {"pause_gcode", s.printer.pause_gcode}}},
         {"density_profile",
          {{"id", s.density.id}, {"name", s.density.name}, {"measured", s.density.measured},
           {"slicer", s.density.slicer}, {"pattern", s.density.pattern}}},
@@ -110,6 +136,7 @@ json design_json(const design::Design& d, const DesignInputs& in, const mesh::Va
                     {"socket_radius_mm", d.upper.peg.socket_radius_mm()},
                     {"socket_depth_mm", d.upper.peg.socket_depth_mm()}}
              : json(nullptr)}}},
+      {"weight_pocket", pocket_json(d, s)},
       {"grid",
        {{"origin_mm", vec(d.grid.origin)}, {"cell_mm", d.grid.cell_mm}, {"nx", d.grid.nx},
         {"ny", d.grid.ny}, {"nz", d.grid.nz}, {"index", "i + nx * (j + ny * k)"}}},

@@ -119,6 +119,32 @@ Result<DesignRecord> parse_design_record(std::string_view json_text, std::string
       }
       r.has_plate = true;
     }
+    if (d.contains("weight_pocket") && !d.at("weight_pocket").is_null()) {
+      const json& w = d.at("weight_pocket");
+      design::WeightPocket p;
+      const std::string kind = w.at("kind").get<std::string>();
+      if (kind != "steel-ball" && kind != "coins")
+        return make_error(ErrorCode::kParse, "weight_pocket kind \"" + kind + "\" is neither steel-ball nor coins",
+                          std::string(name));
+      p.weight.kind = kind == "coins" ? design::WeightKind::kCoins : design::WeightKind::kSteelBall;
+      p.weight.name = w.at("name").get<std::string>();
+      p.weight.item_mass_g = w.at("item_mass_g").get<double>();
+      p.weight.count = w.at("count").get<int>();
+      p.weight.diameter_mm = w.at("diameter_mm").get<double>();
+      p.weight.thickness_mm = w.at("thickness_mm").get<double>();
+      p.wall_mm = w.at("wall_mm").get<double>();
+      p.cavity_radius_mm = w.at("cavity").at("radius_mm").get<double>();
+      p.cavity_height_mm = w.at("cavity").at("height_mm").get<double>();
+      p.bottom_z_mm = vec3(w.at("cavity").at("bounds_min_mm")).z();
+      r.pause_gcode = w.at("pause_gcode").get<std::string>();
+      const bool sane = p.weight.item_mass_g > 0 && p.weight.item_mass_g < 1e5 && p.weight.count >= 1 &&
+                        p.weight.count <= 100 && p.weight.diameter_mm > 0 && p.weight.thickness_mm > 0 &&
+                        p.cavity_radius_mm > 0 && p.cavity_height_mm > 0 && std::isfinite(p.bottom_z_mm);
+      if (!sane)
+        return make_error(ErrorCode::kParse, "weight_pocket with a non-positive mass, count or size",
+                          std::string(name));
+      r.pocket = p;
+    }
   } catch (const json::exception& e) {
     return make_error(ErrorCode::kParse,
                       std::string("not a rolypoly design record (design.json): ") + e.what(),
@@ -282,8 +308,15 @@ Result<VerifyReport> verify_print(const std::filesystem::path& gcode_path,
   }
   report.upper_sparse_outside_regions_mm3 = by_region[n][kSparse].volume.zeroth;
   const double g_per_mm3 = design.density_g_cm3 / 1000.0;
+  // A weight in L's pocket is not in the G-code: its moments join the printed base's.
+  const mass::Moments weight = design::weight_moments(design.pocket);
+  if (design.pocket)
+    report.notes.push_back(fmt::format(
+        "the weight in L's pocket ({}, {:.2f} g at toy z {:.2f} mm) is not in the G-code: it is added "
+        "to the printed base's moments for the balance",
+        design.pocket->weight.name, design.pocket->weight.mass_g(), design.pocket->weight_center_z_mm()));
   report.check = design::check_toy(g_per_mm3 * report.upper.model.volume,
-                                   g_per_mm3 * report.base.model.volume, design.base,
+                                   g_per_mm3 * report.base.model.volume + weight, design.base,
                                    design.footprint_radius_mm);
   return report;
 }

@@ -14,6 +14,7 @@
 // share of the top and bottom skins is in it too).
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -22,6 +23,7 @@
 #include "core/result.h"
 #include "core/vec.h"
 #include "design/toy_check.h"
+#include "design/weight_pocket.h"
 #include "gcode/measure.h"
 #include "mass/mass_properties.h"
 
@@ -66,6 +68,10 @@ struct DesignRecord {
   // optional: when absent, U's extent is not checked).
   Vec3 upper_min_mm = Vec3::Zero(), upper_max_mm = Vec3::Zero();
   bool has_upper_bounds = false;
+  // The weight in L's pocket (design.json "weight_pocket"): not in the G-code, so its
+  // moments are added to the printed base's for the balance verdict.
+  std::optional<design::WeightPocket> pocket;
+  std::string pause_gcode;  // the printer profile's pause command, for the pocket
 };
 
 // Reads and parses a design.json; when it has no plate entry, U's toy-frame bounds come from
@@ -74,6 +80,9 @@ struct DesignRecord {
 Result<DesignRecord> load_design_record(const std::filesystem::path& path);
 
 PlateBox base_plate_box(const DesignRecord& design, const RigidMap& base_to_plate);
+
+// Moments about the plate origin → moments about the toy origin, p_toy = Rᵀ(p − t).
+mass::Moments plate_to_toy(const mass::Moments& plate, const RigidMap& toy_to_plate);
 
 // Errors: kParse with `name` when the JSON is malformed or misses a needed field.
 Result<DesignRecord> parse_design_record(std::string_view json_text, std::string_view name);
