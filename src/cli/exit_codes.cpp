@@ -16,6 +16,7 @@ ExitCode exit_code_for(ErrorCode code) {
     case ErrorCode::kTimeout: return kExitDevice;
     case ErrorCode::kProtocol: return kExitProtocol;
     case ErrorCode::kCancelled: return kExitCancelled;
+    case ErrorCode::kExternalTool: return kExitFailure;
   }
   return kExitFailure;
 }

@@ -16,6 +16,7 @@ const char* to_string(ErrorCode code) {
     case ErrorCode::kProtocol: return "protocol error";
     case ErrorCode::kTimeout: return "timeout";
     case ErrorCode::kCancelled: return "cancelled";
+    case ErrorCode::kExternalTool: return "external tool failed";
   }
   return "error";
 }

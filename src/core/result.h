@@ -23,6 +23,7 @@ enum class ErrorCode {
   kProtocol,         // printer protocol failure (resend limit, fatal error, reset)
   kTimeout,          // a device did not answer in time
   kCancelled,        // the user asked to stop
+  kExternalTool,     // a program we ran (a slicer) failed
 };
 
 const char* to_string(ErrorCode code);

@@ -29,18 +29,8 @@ RigidMap rigid(const json& j) {
   return m;
 }
 
-// Moments about the plate origin → moments about the toy origin, p_toy = Rᵀ(p − t).
-mass::Moments to_toy(const mass::Moments& plate, const RigidMap& m) {
-  mass::Moments shifted = plate.translated(-m.translation_mm);
-  mass::Moments out;
-  out.zeroth = shifted.zeroth;
-  out.first = m.rotation.transpose() * shifted.first;
-  out.second = m.rotation.transpose() * shifted.second * m.rotation;
-  return out;
-}
-
 gcode::FeatureTotals to_toy(gcode::FeatureTotals t, const RigidMap& m) {
-  t.volume = to_toy(t.volume, m);
+  t.volume = plate_to_toy(t.volume, m);
   return t;
 }
 
@@ -181,6 +171,16 @@ Result<DesignRecord> load_design_record(const std::filesystem::path& path) {
     }
   }
   return design;
+}
+
+// Moments about the plate origin → moments about the toy origin, p_toy = Rᵀ(p − t).
+mass::Moments plate_to_toy(const mass::Moments& plate, const RigidMap& m) {
+  mass::Moments shifted = plate.translated(-m.translation_mm);
+  mass::Moments out;
+  out.zeroth = shifted.zeroth;
+  out.first = m.rotation.transpose() * shifted.first;
+  out.second = m.rotation.transpose() * shifted.second * m.rotation;
+  return out;
 }
 
 PlateBox base_plate_box(const DesignRecord& design, const RigidMap& base_to_plate) {
