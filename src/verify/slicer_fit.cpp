@@ -111,7 +111,9 @@ Result<RefitOutcome> refit_infill(design::Design& d, const design::DesignSetting
     cells.push_back(c);
   }
   problem.movable_fixed_mass = rho * fixed;
-  problem.base_fixed_mass = rho * m.base;
+  // The weight in L's pocket is not in the G-code.
+  const mass::Moments weight = design::weight_moments(d.pocket);
+  problem.base_fixed_mass = rho * m.base + weight;
   problem.density_g_mm3 = rho;
   problem.min_fraction = s.density.fraction_for_nominal(s.min_infill_percent);
   problem.max_fraction = s.density.fraction_for_nominal(s.max_infill_percent);
@@ -151,7 +153,7 @@ Result<RefitOutcome> refit_infill(design::Design& d, const design::DesignSetting
     d.levels.push_back(std::move(level));
   }
   if (out.moved_mm.norm() > 0) upper = upper.translated(shift);
-  d.check = design::check_toy(rho * upper, rho * m.base, d.base, d.upper.footprint_radius_mm);
+  d.check = design::check_toy(rho * upper, rho * m.base + weight, d.base, d.upper.footprint_radius_mm);
   out.predicted_off_axis_mm = d.check.off_axis_mm;
   out.predicted_com_z_mm = d.check.whole.center_of_mass_mm.z();
   out.levels = d.levels.size();
