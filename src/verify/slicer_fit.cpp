@@ -145,7 +145,9 @@ Result<RefitOutcome> refit_infill(design::Design& d, const design::DesignSetting
     level.nominal_percent = nominal;
     level.fraction = printed;
     level.cells.push_back(c);
-    level.infill_volume_mm3 += interior[c].zeroth;
+    // The interior as this slicer fills it: verify predicts each region's sparse deposit
+    // from it, and after the fit that prediction is the slicer's.
+    level.infill_volume_mm3 += problem.region_volumes[i].zeroth;
   }
   d.levels.clear();
   for (auto& [key, level] : by_level) {

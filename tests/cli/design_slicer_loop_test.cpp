@@ -73,6 +73,13 @@ TEST_P(DesignSlicerLoop, BringsTheAsSlicedCentreOfMassOntoTheAxisInAtMostThreeRo
   EXPECT_NEAR(mass, designed, 0.03 * designed);
   EXPECT_NEAR(j["toy"]["center_of_mass_mm"][2].get<double>(),
               design["result"]["mass"]["center_of_mass_mm"][2].get<double>(), 0.5);
+  // The modifiers land where designed: each region holding a real share of the infill gets
+  // its predicted sparse deposit within 10 % (one-cell regions of a few mm³ are noise).
+  double total = 0.0;
+  for (const auto& r : j["regions"]) total += r["predicted_sparse_mm3"].get<double>();
+  for (const auto& r : j["regions"])
+    if (r["predicted_sparse_mm3"].get<double>() > 0.05 * total)
+      EXPECT_NEAR(r["ratio"].get<double>(), 1.0, 0.10) << r.dump();
 }
 
 INSTANTIATE_TEST_SUITE_P(RealSlicers, DesignSlicerLoop,
