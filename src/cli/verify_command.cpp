@@ -105,8 +105,9 @@ void run(const VerifyArgs& args, CommandContext& context) {
     j["upper"]["designed_mass_g"] = design->upper_mass_g;
     j["upper"]["designed_center_of_mass_mm"] = vec_json(design->upper_com_mm);
     j["base"] = mass_json(r.base.mass);
-    j["base"]["designed_mass_g"] = design->base_mass_g;
-    j["base"]["designed_center_of_mass_mm"] = vec_json(design->base_com_mm);
+    // L's plastic: a weight in its pocket is not in the G-code.
+    j["base"]["designed_mass_g"] = design->base_plastic_mass_g;
+    j["base"]["designed_center_of_mass_mm"] = vec_json(design->base_plastic_com_mm);
     j["toy"] = mass_json(c.whole);
     j["toy"]["designed_mass_g"] = designed_total;
     j["toy"]["designed_center_of_mass_mm"] = vec_json(design->toy_com_mm);
@@ -145,7 +146,7 @@ void run(const VerifyArgs& args, CommandContext& context) {
                r.extrusion.slicer.empty() ? "unknown" : r.extrusion.slicer,
                r.extrusion.filament_diameter_mm, r.registration);
     print_part("U", r.upper, design->upper_mass_g, design->upper_com_mm);
-    print_part("L", r.base, design->base_mass_g, design->base_com_mm);
+    print_part("L", r.base, design->base_plastic_mass_g, design->base_plastic_com_mm);
     fmt::print("  toy   {:>8.3f} g (designed {:.3f} g, {:+.1f} %), centre of mass ({:.2f}, {:.2f}, {:.2f}) mm (designed ({:.2f}, {:.2f}, {:.2f}))\n",
                c.whole.mass_g, designed_total, 100.0 * (c.whole.mass_g / designed_total - 1.0),
                c.whole.center_of_mass_mm.x(), c.whole.center_of_mass_mm.y(),

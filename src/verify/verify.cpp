@@ -135,6 +135,14 @@ Result<DesignRecord> parse_design_record(std::string_view json_text, std::string
                           std::string(name));
       r.pocket = p;
     }
+    r.base_plastic_mass_g = r.base_mass_g;
+    r.base_plastic_com_mm = r.base_com_mm;
+    if (r.pocket) {
+      const mass::Moments w = design::weight_moments(*r.pocket);
+      r.base_plastic_mass_g = r.base_mass_g - w.zeroth;
+      if (r.base_plastic_mass_g > 0)
+        r.base_plastic_com_mm = (r.base_mass_g * r.base_com_mm - w.first) / r.base_plastic_mass_g;
+    }
   } catch (const json::exception& e) {
     return make_error(ErrorCode::kParse,
                       std::string("not a rolypoly design record (design.json): ") + e.what(),

@@ -72,6 +72,9 @@ struct DesignRecord {
   // moments are added to the printed base's for the balance verdict.
   std::optional<design::WeightPocket> pocket;
   std::string pause_gcode;  // the printer profile's pause command, for the pocket
+  // L's plastic alone: base_mass_g and base_com_mm less the weight, what L's G-code deposits.
+  double base_plastic_mass_g = 0.0;
+  Vec3 base_plastic_com_mm = Vec3::Zero();
 };
 
 // Reads and parses a design.json; when it has no plate entry, U's toy-frame bounds come from

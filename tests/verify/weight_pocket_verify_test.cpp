@@ -182,6 +182,10 @@ TEST_F(WeightPocketPrusaSlicer, VerifyCountsTheWeightThatIsNotInTheGcode) {
   ASSERT_TRUE(without);
   const double ball = design->pocket->weight.mass_g();
   EXPECT_NEAR(with->check.base.mass_g, with->base.mass.mass_g + ball, 1e-9);
+  // What L's G-code deposits compares with L's designed plastic, not with plastic and ball.
+  EXPECT_NEAR(design->base_mass_g - design->base_plastic_mass_g, ball, 1e-9);
+  EXPECT_NEAR(with->base.mass.mass_g, design->base_plastic_mass_g, 0.15 * design->base_plastic_mass_g);
+  EXPECT_NEAR(with->base.mass.center_of_mass_mm.z(), design->base_plastic_com_mm.z(), 0.8);
   EXPECT_NEAR(with->check.whole.mass_g - without->check.whole.mass_g, ball, 1e-9);
   EXPECT_LT(with->check.whole.center_of_mass_mm.z(), without->check.whole.center_of_mass_mm.z() - 0.5);
   EXPECT_TRUE(with->check.rights_itself()) << design::to_string(with->check.balance);
