@@ -1,5 +1,7 @@
 #include "design/weight_pocket.h"
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <array>
 #include <cassert>
@@ -8,8 +10,6 @@
 #include <limits>
 #include <numbers>
 #include <vector>
-
-#include <fmt/core.h>
 
 namespace rolypoly::design {
 namespace {
@@ -48,7 +48,8 @@ std::vector<std::string_view> split(std::string_view s, char sep) {
   std::size_t start = 0;
   while (true) {
     const std::size_t at = s.find(sep, start);
-    parts.push_back(s.substr(start, at == std::string_view::npos ? std::string_view::npos : at - start));
+    parts.push_back(
+        s.substr(start, at == std::string_view::npos ? std::string_view::npos : at - start));
     if (at == std::string_view::npos) return parts;
     start = at + 1;
   }
@@ -117,8 +118,9 @@ std::string standard_weight_names() {
   for (const StandardWeight& w : kStandard) {
     if (!out.empty()) out += "; ";
     const double mass = w.item_mass_g > 0 ? w.item_mass_g : steel_ball_mass_g(w.diameter_mm);
-    out += fmt::format("{} ({}, {:.2f} g{})", w.name, w.what, mass,
-                       w.kind == WeightKind::kCoins ? fmt::format(" each; {}:COUNT for a stack", w.name) : "");
+    out += fmt::format(
+        "{} ({}, {:.2f} g{})", w.name, w.what, mass,
+        w.kind == WeightKind::kCoins ? fmt::format(" each; {}:COUNT for a stack", w.name) : "");
   }
   return out;
 }
@@ -128,19 +130,23 @@ Result<WeightSpec> parse_weight_spec(std::string_view text) {
   WeightSpec w;
   w.name = std::string(text);
   if (parts[0] == "steel-ball") {
-    if (parts.size() != 2) return spec_error(text, "a steel ball takes one number, its diameter in mm");
-    if (!parse_positive(parts[1], w.diameter_mm)) return spec_error(text, "the diameter must be a positive number");
+    if (parts.size() != 2)
+      return spec_error(text, "a steel ball takes one number, its diameter in mm");
+    if (!parse_positive(parts[1], w.diameter_mm))
+      return spec_error(text, "the diameter must be a positive number");
     w.kind = WeightKind::kSteelBall;
     w.thickness_mm = w.diameter_mm;
     w.item_mass_g = steel_ball_mass_g(w.diameter_mm);
     return w;
   }
   if (parts[0] == "coins") {
-    if (parts.size() != 5) return spec_error(text, "coins take four values: diameter, thickness, count, mass");
+    if (parts.size() != 5)
+      return spec_error(text, "coins take four values: diameter, thickness, count, mass");
     if (!parse_positive(parts[1], w.diameter_mm) || !parse_positive(parts[2], w.thickness_mm) ||
         !parse_positive(parts[4], w.item_mass_g))
       return spec_error(text, "diameter, thickness (mm) and mass (g) must be positive numbers");
-    if (!parse_count(parts[3], w.count)) return spec_error(text, "the count must be a whole number from 1 to 100");
+    if (!parse_count(parts[3], w.count))
+      return spec_error(text, "the count must be a whole number from 1 to 100");
     w.kind = WeightKind::kCoins;
     return w;
   }
@@ -151,9 +157,11 @@ Result<WeightSpec> parse_weight_spec(std::string_view text) {
     w.thickness_mm = s.thickness_mm;
     w.item_mass_g = s.item_mass_g > 0 ? s.item_mass_g : steel_ball_mass_g(s.diameter_mm);
     if (parts.size() == 2 && s.kind == WeightKind::kCoins) {
-      if (!parse_count(parts[1], w.count)) return spec_error(text, "the count must be a whole number from 1 to 100");
+      if (!parse_count(parts[1], w.count))
+        return spec_error(text, "the count must be a whole number from 1 to 100");
     } else if (parts.size() != 1) {
-      return spec_error(text, s.kind == WeightKind::kCoins ? "give NAME or NAME:COUNT" : "a ball takes no count");
+      return spec_error(
+          text, s.kind == WeightKind::kCoins ? "give NAME or NAME:COUNT" : "a ball takes no count");
     }
     return w;
   }
@@ -179,8 +187,12 @@ double lowest_cavity_floor_mm(double a, double radius, double wall) {
 }
 
 namespace {
-double cavity_radius(const WeightSpec& w, const PocketClearance& c) { return 0.5 * w.diameter_mm + c.radial_mm; }
-double cavity_height(const WeightSpec& w, const PocketClearance& c) { return w.stack_height_mm() + c.top_mm; }
+double cavity_radius(const WeightSpec& w, const PocketClearance& c) {
+  return 0.5 * w.diameter_mm + c.radial_mm;
+}
+double cavity_height(const WeightSpec& w, const PocketClearance& c) {
+  return w.stack_height_mm() + c.top_mm;
+}
 }  // namespace
 
 double least_base_height_mm(double a, const WeightSpec& w, double wall, const PocketClearance& c) {
@@ -198,13 +210,14 @@ Result<WeightPocket> place_pocket(const WeightSpec& weight, const BaseShape& bas
   p.bottom_z_mm = lowest_cavity_floor_mm(base.a_per_mm, p.cavity_radius_mm, wall);
   const double needed = p.top_z_mm() + wall;
   if (needed > base.height_mm() + 1e-9)
-    return make_error(ErrorCode::kInfeasible,
-                      fmt::format("the base (r = {:.1f} mm, height {:.2f} mm) cannot hold the weight pocket "
-                                  "for {} ({:.2f} mm wide × {:.2f} mm cavity, {:.2f} mm walls): it would need "
-                                  "a base {:.2f} mm high; use a smaller ball or fewer coins, or a larger toy "
-                                  "(--height)",
-                                  base.radius_mm, base.height_mm(), weight.name, 2 * p.cavity_radius_mm,
-                                  p.cavity_height_mm, wall, needed));
+    return make_error(
+        ErrorCode::kInfeasible,
+        fmt::format("the base (r = {:.1f} mm, height {:.2f} mm) cannot hold the weight pocket "
+                    "for {} ({:.2f} mm wide × {:.2f} mm cavity, {:.2f} mm walls): it would need "
+                    "a base {:.2f} mm high; use a smaller ball or fewer coins, or a larger toy "
+                    "(--height)",
+                    base.radius_mm, base.height_mm(), weight.name, 2 * p.cavity_radius_mm,
+                    p.cavity_height_mm, wall, needed));
   return p;
 }
 
@@ -236,7 +249,9 @@ std::optional<CavityInBase> cavity_in_base(const std::optional<WeightPocket>& p)
   return CavityInBase{p->cavity_radius_mm, p->bottom_z_mm, p->top_z_mm()};
 }
 
-double pocket_wall_mm(double wall, double top, double bottom) { return std::max({wall, top, bottom}); }
+double pocket_wall_mm(double wall, double top, double bottom) {
+  return std::max({wall, top, bottom});
+}
 
 mass::Moments cavity_volume_moments(const WeightPocket& p) {
   const double r = p.cavity_radius_mm, hh = p.cavity_height_mm;
@@ -245,7 +260,8 @@ mass::Moments cavity_volume_moments(const WeightPocket& p) {
   mass::Moments out;
   out.zeroth = v;
   out.first = v * c;
-  out.second = v * (c * c.transpose() + Mat3(Vec3(r * r / 4.0, r * r / 4.0, hh * hh / 12.0).asDiagonal()));
+  out.second =
+      v * (c * c.transpose() + Mat3(Vec3(r * r / 4.0, r * r / 4.0, hh * hh / 12.0).asDiagonal()));
   return out;
 }
 

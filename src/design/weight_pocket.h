@@ -27,11 +27,11 @@ const char* to_string(WeightKind kind);
 // What goes in: a ball (thickness = diameter, count 1) or `count` coins of one size.
 struct WeightSpec {
   WeightKind kind = WeightKind::kSteelBall;
-  std::string name;                // the spec as given, or the short name ("ball-1/2in")
+  std::string name;  // the spec as given, or the short name ("ball-1/2in")
   double diameter_mm = 0.0;
-  double thickness_mm = 0.0;       // of one coin; the ball's diameter
+  double thickness_mm = 0.0;  // of one coin; the ball's diameter
   int count = 1;
-  double item_mass_g = 0.0;        // one ball or one coin
+  double item_mass_g = 0.0;  // one ball or one coin
   double mass_g() const { return item_mass_g * count; }
   double stack_height_mm() const { return thickness_mm * count; }
 };
@@ -84,7 +84,8 @@ std::optional<CavityInBase> cavity_in_base(const std::optional<WeightPocket>& po
 
 // The least plastic around the cavity: the print's walls and skins, whichever is thickest
 // (the dome side prints as top skin, the flat side as bottom skin, L being flipped).
-double pocket_wall_mm(double wall_thickness_mm, double top_thickness_mm, double bottom_thickness_mm);
+double pocket_wall_mm(double wall_thickness_mm, double top_thickness_mm,
+                      double bottom_thickness_mm);
 
 // The weight's own mass moments (g, g·mm, g·mm², toy frame): a solid ball, or a solid
 // cylinder for the coin stack, resting on the cavity floor.

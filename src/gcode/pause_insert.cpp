@@ -18,11 +18,14 @@ constexpr double kZToleranceMm = 1e-4;  // slicers print z to 3 decimals
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return s;
 }
 
-bool starts_with(std::string_view s, std::string_view prefix) { return s.substr(0, prefix.size()) == prefix; }
+bool starts_with(std::string_view s, std::string_view prefix) {
+  return s.substr(0, prefix.size()) == prefix;
+}
 
 bool parse_number(std::string_view s, double& out) {
   s = trim(s);
@@ -39,10 +42,11 @@ bool needs_message(std::string_view command) {
 
 std::vector<std::string> pause_block(const PauseSpec& spec, double layer_z_mm) {
   std::vector<std::string> lines;
-  lines.push_back(fmt::format("{} ({}) into the base's cavity, whose roof is at z {:.3f} mm, before the "
-                              "layer at z {:.3f} mm",
-                              kPauseMarker, spec.what.empty() ? "see design.json" : spec.what,
-                              spec.closing_z_mm, layer_z_mm));
+  lines.push_back(
+      fmt::format("{} ({}) into the base's cavity, whose roof is at z {:.3f} mm, before the "
+                  "layer at z {:.3f} mm",
+                  kPauseMarker, spec.what.empty() ? "see design.json" : spec.what,
+                  spec.closing_z_mm, layer_z_mm));
   if (needs_message(spec.command)) lines.push_back("M117 " + spec.message);
   lines.push_back(spec.command);
   lines.push_back("; rolypoly: end of pause");
@@ -95,10 +99,12 @@ Status PauseInserter::feed(std::string_view line, const EmitFn& emit) {
   if (wait_ == Wait::kNone) return emit(line);
   held_.emplace_back(line);
   double z = 0.0;
-  if (wait_ == Wait::kPrusaZ && starts_with(t, ";Z:") && parse_number(t.substr(3), z)) return decide(z, emit);
+  if (wait_ == Wait::kPrusaZ && starts_with(t, ";Z:") && parse_number(t.substr(3), z))
+    return decide(z, emit);
   if (wait_ == Wait::kCuraMove) {
     const GcodeLine g = parse_gcode_line(line);
-    if ((g.is('G', 0) || g.is('G', 1)) && g.has_value('Z')) return decide(g.value_or('Z', 0.0), emit);
+    if ((g.is('G', 0) || g.is('G', 1)) && g.has_value('Z'))
+      return decide(g.value_or('Z', 0.0), emit);
   }
   if (held_.size() > kMaxHeldLines) return flush(emit);
   return Unit{};
@@ -106,7 +112,8 @@ Status PauseInserter::feed(std::string_view line, const EmitFn& emit) {
 
 Status PauseInserter::finish(const EmitFn& emit) { return flush(emit); }
 
-Result<std::string> insert_pause(std::string_view gcode, const PauseSpec& spec, PauseResult* result) {
+Result<std::string> insert_pause(std::string_view gcode, const PauseSpec& spec,
+                                 PauseResult* result) {
   std::string out;
   out.reserve(gcode.size() + 256);
   PauseInserter inserter(spec);
@@ -117,20 +124,23 @@ Result<std::string> insert_pause(std::string_view gcode, const PauseSpec& spec, 
   };
   LineLimits limits;
   limits.max_line_bytes = gcode.size() + 1;
-  if (Status s = split_lines(gcode, limits, [&](std::string_view l, std::size_t) { return inserter.feed(l, emit); });
+  if (Status s = split_lines(
+          gcode, limits, [&](std::string_view l, std::size_t) { return inserter.feed(l, emit); });
       !s)
     return s.error();
   if (Status s = inserter.finish(emit); !s) return s.error();
   if (result) *result = inserter.result();
   const PauseResult& r = inserter.result();
   if (!r.inserted && !r.already_present)
-    return make_error(ErrorCode::kInvalidArgument,
-                      r.layers_seen == 0
-                          ? std::string("the G-code has no layer markers (;LAYER_CHANGE with ;Z:, or ;LAYER:) "
-                                        "to place the weight's pause at: slice with PrusaSlicer, OrcaSlicer or Cura")
-                          : fmt::format("no layer of the G-code ({} layers) lies above the cavity's roof at z "
-                                        "{:.3f} mm: is it sliced from this design?",
-                                        r.layers_seen, spec.closing_z_mm));
+    return make_error(
+        ErrorCode::kInvalidArgument,
+        r.layers_seen == 0
+            ? std::string(
+                  "the G-code has no layer markers (;LAYER_CHANGE with ;Z:, or ;LAYER:) "
+                  "to place the weight's pause at: slice with PrusaSlicer, OrcaSlicer or Cura")
+            : fmt::format("no layer of the G-code ({} layers) lies above the cavity's roof at z "
+                          "{:.3f} mm: is it sliced from this design?",
+                          r.layers_seen, spec.closing_z_mm));
   return out;
 }
 

@@ -24,9 +24,9 @@ namespace rolypoly::gcode {
 inline constexpr std::string_view kPauseMarker = "; rolypoly: pause to insert the weight";
 
 struct PauseSpec {
-  double closing_z_mm = 0.0;        // plate z of the cavity's roof: pause before the layer above
-  std::string command = "M601";     // the printer profile's pause_gcode
-  std::string what;                 // "12.7 mm steel ball, 8.42 g", for the comment
+  double closing_z_mm = 0.0;     // plate z of the cavity's roof: pause before the layer above
+  std::string command = "M601";  // the printer profile's pause_gcode
+  std::string what;              // "12.7 mm steel ball, 8.42 g", for the comment
   std::string message = "Insert weight";  // M117 text for M0/M1/M25/M226
 };
 

@@ -4,7 +4,6 @@
 
 #include <filesystem>
 #include <fstream>
-
 #include <nlohmann/json.hpp>
 
 #include "support/run_command.h"
@@ -23,8 +22,8 @@ nlohmann::json read_json(const std::string& path) {
 }
 
 test::CommandResult design(const std::string& out, const std::vector<std::string>& extra) {
-  std::vector<std::string> argv{kCli, "design", kExample.string(), "--up", "+y", "--height", "80",
-                                "-o", out, "--profiles", kProfiles};
+  std::vector<std::string> argv{kCli, "design", kExample.string(), "--up",   "+y", "--height", "80",
+                                "-o", out,      "--profiles",      kProfiles};
   argv.insert(argv.end(), extra.begin(), extra.end());
   return test::run_command(argv);
 }
@@ -50,19 +49,23 @@ TEST(WeightPocketCommand, ASteelBallLowersTheCentreOfMassAndTheToyStillRightsIts
   const double base_plastic = rho * b["base"]["volume_mm3"].get<double>();
   EXPECT_NEAR(b["base"]["mass"]["mass_g"].get<double>(), base_plastic + 8.4194, 1e-3);
   // The whole toy's mass is U's plus the base's.
-  EXPECT_NEAR(b["result"]["mass"]["mass_g"].get<double>(),
-              b["upper"]["mass"]["mass_g"].get<double>() + b["base"]["mass"]["mass_g"].get<double>(), 1e-9);
+  EXPECT_NEAR(
+      b["result"]["mass"]["mass_g"].get<double>(),
+      b["upper"]["mass"]["mass_g"].get<double>() + b["base"]["mass"]["mass_g"].get<double>(), 1e-9);
   // The ball lets the base swing further at the same margin: 2ar grows.
-  const double t_plain = 2 * p["base"]["a_per_mm"].get<double>() * p["base"]["radius_mm"].get<double>();
-  const double t_ball = 2 * b["base"]["a_per_mm"].get<double>() * b["base"]["radius_mm"].get<double>();
+  const double t_plain =
+      2 * p["base"]["a_per_mm"].get<double>() * p["base"]["radius_mm"].get<double>();
+  const double t_ball =
+      2 * b["base"]["a_per_mm"].get<double>() * b["base"]["radius_mm"].get<double>();
   EXPECT_GT(t_ball, t_plain);
-  EXPECT_LE(b["result"]["margin_ratio"].get<double>(), b["settings"]["margin_limit"].get<double>() + 1e-6);
+  EXPECT_LE(b["result"]["margin_ratio"].get<double>(),
+            b["settings"]["margin_limit"].get<double>() + 1e-6);
 }
 
 TEST(WeightPocketCommand, CoinsByShortNameAndTheEnderPausesWithM0) {
   test::TempDir dir;
-  const test::CommandResult r =
-      design(dir.file("t"), {"--weight-pocket", "us-penny:3", "--printer", "creality_ender3", "-q"});
+  const test::CommandResult r = design(
+      dir.file("t"), {"--weight-pocket", "us-penny:3", "--printer", "creality_ender3", "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json w = read_json(dir.file("t") + "/design.json").at("weight_pocket");
   EXPECT_EQ(w.at("kind"), "coins");

@@ -26,10 +26,13 @@ struct Reference {
   AxisMass extra;
   double density_g_mm3 = kPla * 1e-3;
 
-  double mass_l(double a, double r) const { return 0.5 * density_g_mm3 * std::numbers::pi * a * r * r * r * r; }
+  double mass_l(double a, double r) const {
+    return 0.5 * density_g_mm3 * std::numbers::pi * a * r * r * r * r;
+  }
   double cm(double a, double r) const {
     const double c_u = upper.centroid_above_interface_mm + a * r * r, c_l = 2.0 / 3.0 * a * r * r;
-    return (c_u * upper.mass_g + c_l * mass_l(a, r) + extra.moment_g_mm) / (upper.mass_g + mass_l(a, r) + extra.mass_g);
+    return (c_u * upper.mass_g + c_l * mass_l(a, r) + extra.moment_g_mm) /
+           (upper.mass_g + mass_l(a, r) + extra.mass_g);
   }
   double objective(double a, double r) const {
     const double ru = upper.footprint_radius_mm;
@@ -40,15 +43,18 @@ struct Reference {
   bool feasible(double a, double r, double slack = 0.0) const {
     const double h = a * r * r;
     return r >= limits.min_radius_mm - slack && r <= limits.max_radius_mm + slack &&
-           h >= limits.min_height_mm * (1 - slack) && h <= limits.max_total_height_mm * (1 + slack) &&
+           h >= limits.min_height_mm * (1 - slack) &&
+           h <= limits.max_total_height_mm * (1 + slack) &&
            2.0 * a * cm(a, r) <= limits.margin * (1 + slack);
   }
   double sampled_minimum(int n) const {
     double best = std::numeric_limits<double>::infinity();
     const double spread = std::sqrt(1.0 + extra.mass_g / upper.mass_g);
     for (int i = 0; i < n; ++i) {
-      const double r = limits.min_radius_mm + (limits.max_radius_mm - limits.min_radius_mm) * i / (n - 1.0);
-      const double h_cap = std::min(limits.max_total_height_mm, spread * r * std::sqrt(3.0 * limits.margin) / 2.0);
+      const double r =
+          limits.min_radius_mm + (limits.max_radius_mm - limits.min_radius_mm) * i / (n - 1.0);
+      const double h_cap =
+          std::min(limits.max_total_height_mm, spread * r * std::sqrt(3.0 * limits.margin) / 2.0);
       for (int j = 0; j < n; ++j) {
         const double h = limits.min_height_mm + (h_cap - limits.min_height_mm) * j / (n - 1.0);
         const double a = h / (r * r);
@@ -71,7 +77,8 @@ std::vector<Case> cases() {
   return {
       // The candle with a 12.7 mm ball: 8.42 g of steel less 2.24 g of plastic, centre 8 mm up.
       {"candle with a ball", {{24.66, 30.0, 12.5, 95.0}, {}, bed, {6.18, 6.18 * 8.0}}},
-      {"candle with a ball, tall pocket", {{24.66, 30.0, 12.5, 95.0}, {}, tall_min, {6.18, 6.18 * 9.0}}},
+      {"candle with a ball, tall pocket",
+       {{24.66, 30.0, 12.5, 95.0}, {}, tall_min, {6.18, 6.18 * 9.0}}},
       // A light U over a heavy weight near the floor: c_M/r rises with r at fixed 2ar here.
       {"light upper, heavy low weight", {{3.0, 10.0, 8.0, 30.0}, {}, bed, {20.0, 20.0 * 1.5}}},
       {"coins under a heavy upper", {{400.0, 60.0, 40.0, 150.0}, {}, bed, {30.0, 30.0 * 6.0}}},
@@ -115,7 +122,8 @@ TEST(FitBaseWithWeight, ALowWeightLowersTheCentreOfMassAndAllowsAMoreCurvedBase)
   ASSERT_TRUE(plain && weighted);
   EXPECT_LT(weighted->objective, plain->objective);
   // The margin binds in both: the weight buys a larger swing amplitude (2ar) at the same 2a·c_M.
-  EXPECT_GT(weighted->shape.a_per_mm * weighted->shape.radius_mm, plain->shape.a_per_mm * plain->shape.radius_mm);
+  EXPECT_GT(weighted->shape.a_per_mm * weighted->shape.radius_mm,
+            plain->shape.a_per_mm * plain->shape.radius_mm);
 }
 
 TEST(FitBaseWithWeight, NegativeExtraMassIsRefused) {

@@ -49,12 +49,13 @@ TEST(WeightSpec, CoinStackAndItsShortNameAgree) {
 }
 
 TEST(WeightSpec, BadSpecsSayWhatIsAccepted) {
-  for (const char* bad : {"", "steel-ball", "steel-ball:-3", "steel-ball:1:2", "coins:20:2:0:5", "coins:20:2:3",
-                          "euro-1:x", "ball-1/2in:3", "lead-ball:10"}) {
+  for (const char* bad : {"", "steel-ball", "steel-ball:-3", "steel-ball:1:2", "coins:20:2:0:5",
+                          "coins:20:2:3", "euro-1:x", "ball-1/2in:3", "lead-ball:10"}) {
     Result<WeightSpec> w = parse_weight_spec(bad);
     ASSERT_FALSE(w) << bad;
     EXPECT_EQ(w.error().code, ErrorCode::kInvalidArgument);
-    EXPECT_NE(w.error().message.find("steel-ball:DIAMETER_MM"), std::string::npos) << w.error().message;
+    EXPECT_NE(w.error().message.find("steel-ball:DIAMETER_MM"), std::string::npos)
+        << w.error().message;
     EXPECT_NE(w.error().message.find("euro-1"), std::string::npos);
   }
 }
@@ -72,7 +73,8 @@ TEST(WeightPocket, TheFloorRimIsExactlyOneWallFromTheDome) {
     EXPECT_LT(brute_distance(a, radius, z - 0.01), wall);
     // First order: the surface's height there plus the wall along the normal, a little more
     // for the dome curving towards the rim.
-    const double first_order = a * radius * radius + wall * std::sqrt(1 + 4 * a * a * radius * radius);
+    const double first_order =
+        a * radius * radius + wall * std::sqrt(1 + 4 * a * a * radius * radius);
     EXPECT_GE(z, first_order - 1e-9);
     EXPECT_LT(z, first_order + 0.1);
   }
@@ -145,7 +147,8 @@ TEST(BaseMesh, TheCavityIsAnInwardShellAndTheVolumeIsOuterLessCavity) {
   EXPECT_EQ(v.report.shells, 2u);
   EXPECT_TRUE(v.report.repairs.empty());  // nothing flipped: the void already faces inward
   const double n = cavity->segments;
-  const double prism = 0.5 * n * p.cavity_radius_mm * p.cavity_radius_mm * std::sin(2 * kPi / n) * p.cavity_height_mm;
+  const double prism = 0.5 * n * p.cavity_radius_mm * p.cavity_radius_mm * std::sin(2 * kPi / n) *
+                       p.cavity_height_mm;
   const mass::Moments outer = mass::solid_moments(*plain), with_void = mass::solid_moments(*holed);
   EXPECT_NEAR(with_void.zeroth, outer.zeroth - prism, 1e-6 * outer.zeroth);
   // And the prism is the analytic cavity to the polygon's 2·10⁻⁴.

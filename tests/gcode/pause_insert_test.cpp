@@ -15,7 +15,8 @@ std::string prusa_layers(int layers) {
     const double z = 0.2 * i;
     char buf[256];
     std::snprintf(buf, sizeof buf,
-                  ";LAYER_CHANGE\n;Z:%.1f\n;HEIGHT:0.2\n;BEFORE_LAYER_CHANGE\nG92 E0.0\n;%.1f\n\n\nG1 Z%.1f F720\n"
+                  ";LAYER_CHANGE\n;Z:%.1f\n;HEIGHT:0.2\n;BEFORE_LAYER_CHANGE\nG92 "
+                  "E0.0\n;%.1f\n\n\nG1 Z%.1f F720\n"
                   ";AFTER_LAYER_CHANGE\n;%.1f\nG1 X10 Y10 E0.5\n;TYPE:Perimeter\nG1 X20 Y10 E0.5\n",
                   z, z, z, z);
     g += buf;
@@ -29,8 +30,9 @@ std::string cura_layers(int layers) {
   for (int i = 0; i < layers; ++i) {
     const double z = 0.3 + 0.2 * i;
     char buf[256];
-    std::snprintf(buf, sizeof buf, ";LAYER:%d\nM106 S255\n;TYPE:WALL-OUTER\nG0 F6000 X10 Y10 Z%.1f\nG1 X20 Y10 E0.5\n",
-                  i, z);
+    std::snprintf(
+        buf, sizeof buf,
+        ";LAYER:%d\nM106 S255\n;TYPE:WALL-OUTER\nG0 F6000 X10 Y10 Z%.1f\nG1 X20 Y10 E0.5\n", i, z);
     g += buf;
   }
   return g + ";TIME_ELAPSED:100\n";
@@ -58,7 +60,8 @@ TEST(PauseInsert, PrusaSlicerPausesBeforeTheFirstLayerAboveTheRoof) {
   const std::size_t layer12 = out->find(";Z:1.2");
   EXPECT_LT(layer12, block);
   EXPECT_LT(block, layer14);
-  EXPECT_NE(out->find("\nM601\n; rolypoly: end of pause\n;LAYER_CHANGE\n;Z:1.4\n", block), std::string::npos);
+  EXPECT_NE(out->find("\nM601\n; rolypoly: end of pause\n;LAYER_CHANGE\n;Z:1.4\n", block),
+            std::string::npos);
   EXPECT_EQ(out->find("M117"), std::string::npos);  // M601 moves and tells by itself
   // Nothing else changed.
   std::string without = *out;

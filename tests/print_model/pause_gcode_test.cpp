@@ -22,14 +22,17 @@ TEST(PauseGcode, ShippedPrintersPauseAsTheirFirmwareCan) {
 }
 
 TEST(PauseGcode, DefaultsToM601AndRefusesAnUnknownCommand) {
-  const char* base = R"({"kind": "printer", "bed_x_mm": 200, "bed_y_mm": 200, "max_height_mm": 200, "nozzle_mm": 0.4)";
+  const char* base =
+      R"({"kind": "printer", "bed_x_mm": 200, "bed_y_mm": 200, "max_height_mm": 200, "nozzle_mm": 0.4)";
   Result<PrinterProfile> plain = parse_printer(std::string(base) + "}", "p.json");
   ASSERT_TRUE(plain);
   EXPECT_EQ(plain->pause_gcode, "M601");
-  Result<PrinterProfile> m600 = parse_printer(std::string(base) + R"(, "pause_gcode": "M600"})", "p.json");
+  Result<PrinterProfile> m600 =
+      parse_printer(std::string(base) + R"(, "pause_gcode": "M600"})", "p.json");
   ASSERT_TRUE(m600);
   EXPECT_EQ(m600->pause_gcode, "M600");
-  Result<PrinterProfile> bad = parse_printer(std::string(base) + R"(, "pause_gcode": "G28"})", "p.json");
+  Result<PrinterProfile> bad =
+      parse_printer(std::string(base) + R"(, "pause_gcode": "G28"})", "p.json");
   ASSERT_FALSE(bad);
   EXPECT_EQ(bad.error().code, ErrorCode::kParse);
   EXPECT_NE(bad.error().message.find("pause_gcode"), std::string::npos);

@@ -9,10 +9,9 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "gcode/measure.h"
 #include "gcode/pause_insert.h"
@@ -46,14 +45,14 @@ class WeightPocketPrusaSlicer : public ::testing::Test {
     const std::string spot = std::string(ROLYPOLY_SOURCE_DIR) + "/examples/spot.stl";
     folder_ = dir_->file("spot_ball");
     test::CommandResult d = test::run_command(
-        {kCli, "design", spot, "--up", "+y", "--height", "80", "-o", folder_, "--weight-pocket", "steel-ball:12.7",
-         "--profiles", std::string(ROLYPOLY_SOURCE_DIR) + "/profiles", "-q"});
+        {kCli, "design", spot, "--up", "+y", "--height", "80", "-o", folder_, "--weight-pocket",
+         "steel-ball:12.7", "--profiles", std::string(ROLYPOLY_SOURCE_DIR) + "/profiles", "-q"});
     design_ok_ = d.exit_code == 0;
     design_err_ = d.err;
     if (!design_ok_ || !have_program("prusa-slicer")) return;
     gcode_ = folder_ + "/toy.gcode";
-    test::CommandResult s =
-        test::run_command({"prusa-slicer", "--export-gcode", "--dont-arrange", "-o", gcode_, folder_ + "/toy.3mf"});
+    test::CommandResult s = test::run_command(
+        {"prusa-slicer", "--export-gcode", "--dont-arrange", "-o", gcode_, folder_ + "/toy.3mf"});
     if (s.exit_code != 0) gcode_.clear();
   }
   static void TearDownTestSuite() { dir_.reset(); }
@@ -73,7 +72,8 @@ class WeightPocketPrusaSlicer : public ::testing::Test {
   static bool design_ok_;
 };
 std::unique_ptr<test::TempDir> WeightPocketPrusaSlicer::dir_;
-std::string WeightPocketPrusaSlicer::folder_, WeightPocketPrusaSlicer::gcode_, WeightPocketPrusaSlicer::design_err_;
+std::string WeightPocketPrusaSlicer::folder_, WeightPocketPrusaSlicer::gcode_,
+    WeightPocketPrusaSlicer::design_err_;
 bool WeightPocketPrusaSlicer::design_ok_ = false;
 
 TEST_F(WeightPocketPrusaSlicer, DesignRecordHasThePocketAndItsClosingLayer) {
@@ -89,7 +89,7 @@ TEST_F(WeightPocketPrusaSlicer, DesignRecordHasThePocketAndItsClosingLayer) {
   const double top = w.at("cavity").at("bounds_max_mm").at(2).get<double>();
   EXPECT_NEAR(top - bottom, 13.0, 1e-9);
   EXPECT_NEAR(w.at("closing_plate_z_mm").get<double>(), h - bottom, 1e-9);
-  EXPECT_GE(bottom, 1.0);       // the wall under it
+  EXPECT_GE(bottom, 1.0);          // the wall under it
   EXPECT_LE(top + 1.0, h + 1e-9);  // and over it
   Result<DesignRecord> r = record();
   ASSERT_TRUE(r) << r.error().describe();
@@ -106,12 +106,14 @@ TEST_F(WeightPocketPrusaSlicer, BaseStlIsAClosedSolidWithTheVoid) {
   EXPECT_TRUE(v.report.is_solid) << v.report.reason;
   EXPECT_EQ(v.report.shells, 2u);
   const nlohmann::json d = doc();
-  const double a = d.at("base").at("a_per_mm").get<double>(), r = d.at("base").at("radius_mm").get<double>();
+  const double a = d.at("base").at("a_per_mm").get<double>(),
+               r = d.at("base").at("radius_mm").get<double>();
   const double rc = d.at("weight_pocket").at("cavity").at("radius_mm").get<double>();
   // Paraboloid ½πa r⁴ less the cavity (no peg on this spot), to the tessellation's 0.1 %.
   const double expected = 0.5 * M_PI * a * std::pow(r, 4) - M_PI * rc * rc * 13.0;
   EXPECT_NEAR(mass::solid_moments(v.mesh).zeroth, expected, 1e-3 * expected);
-  EXPECT_NEAR(d.at("base").at("volume_mm3").get<double>(), mass::solid_moments(v.mesh).zeroth, 1e-6 * expected);
+  EXPECT_NEAR(d.at("base").at("volume_mm3").get<double>(), mass::solid_moments(v.mesh).zeroth,
+              1e-6 * expected);
 }
 
 TEST_F(WeightPocketPrusaSlicer, TheGcodeLeavesTheCavityEmptyAndClosesIt) {
@@ -120,11 +122,13 @@ TEST_F(WeightPocketPrusaSlicer, TheGcodeLeavesTheCavityEmptyAndClosesIt) {
   RigidMap base_map;
   for (const auto& o : d.at("plate").at("objects"))
     if (o.at("name") == "base")
-      for (int i = 0; i < 3; ++i) base_map.translation_mm[i] = o.at("toy_to_plate").at("translation_mm").at(i);
+      for (int i = 0; i < 3; ++i)
+        base_map.translation_mm[i] = o.at("toy_to_plate").at("translation_mm").at(i);
   const double rc = d.at("weight_pocket").at("cavity").at("radius_mm").get<double>();
   const double h = d.at("base").at("height_mm").get<double>();
   const double roof = d.at("weight_pocket").at("closing_plate_z_mm").get<double>();
-  const double floor = h - d.at("weight_pocket").at("cavity").at("bounds_max_mm").at(2).get<double>();
+  const double floor =
+      h - d.at("weight_pocket").at("cavity").at("bounds_max_mm").at(2).get<double>();
   const Vec2 axis = base_map.translation_mm.head<2>();
   gcode::ReadOptions options;
   options.max_regions = 3;
@@ -184,14 +188,17 @@ TEST_F(WeightPocketPrusaSlicer, VerifyCountsTheWeightThatIsNotInTheGcode) {
   EXPECT_NEAR(with->check.base.mass_g, with->base.mass.mass_g + ball, 1e-9);
   // What L's G-code deposits compares with L's designed plastic, not with plastic and ball.
   EXPECT_NEAR(design->base_mass_g - design->base_plastic_mass_g, ball, 1e-9);
-  EXPECT_NEAR(with->base.mass.mass_g, design->base_plastic_mass_g, 0.15 * design->base_plastic_mass_g);
+  EXPECT_NEAR(with->base.mass.mass_g, design->base_plastic_mass_g,
+              0.15 * design->base_plastic_mass_g);
   EXPECT_NEAR(with->base.mass.center_of_mass_mm.z(), design->base_plastic_com_mm.z(), 0.8);
   EXPECT_NEAR(with->check.whole.mass_g - without->check.whole.mass_g, ball, 1e-9);
-  EXPECT_LT(with->check.whole.center_of_mass_mm.z(), without->check.whole.center_of_mass_mm.z() - 0.5);
+  EXPECT_LT(with->check.whole.center_of_mass_mm.z(),
+            without->check.whole.center_of_mass_mm.z() - 0.5);
   EXPECT_TRUE(with->check.rights_itself()) << design::to_string(with->check.balance);
   EXPECT_NEAR(with->check.whole.center_of_mass_mm.z(), design->toy_com_mm.z(), 2.0);
   bool noted = false;
-  for (const std::string& n : with->notes) noted |= n.find("not in the G-code") != std::string::npos;
+  for (const std::string& n : with->notes)
+    noted |= n.find("not in the G-code") != std::string::npos;
   EXPECT_TRUE(noted);
 }
 
@@ -202,20 +209,25 @@ TEST_F(WeightPocketPrusaSlicer, PostprocessInsertsThePauseOnceAndReportsIt) {
   const std::string gcode = dir_->file("pp.gcode");
   fs::copy_file(gcode_, gcode, fs::copy_options::overwrite_existing);
   const std::string design = folder_ + "/design.json";
-  test::CommandResult check = test::run_command({kCli, "postprocess", gcode, "--design", design, "--check-only", "-q"});
+  test::CommandResult check =
+      test::run_command({kCli, "postprocess", gcode, "--design", design, "--check-only", "-q"});
   EXPECT_EQ(read_text(gcode), read_text(gcode_)) << "--check-only edited the file";
-  test::CommandResult pp = test::run_command({kCli, "postprocess", gcode, "--design", design, "--max-off-axis", "1"});
+  test::CommandResult pp =
+      test::run_command({kCli, "postprocess", gcode, "--design", design, "--max-off-axis", "1"});
   ASSERT_EQ(pp.exit_code, 0) << pp.err << pp.out;
   const std::string first = read_text(gcode);
   const std::size_t block = first.find(std::string(gcode::kPauseMarker));
   ASSERT_NE(block, std::string::npos);
   EXPECT_EQ(first.find(std::string(gcode::kPauseMarker), block + 1), std::string::npos);
-  EXPECT_NE(first.find("M601\n; rolypoly: end of pause\n;LAYER_CHANGE\n", block), std::string::npos);
+  EXPECT_NE(first.find("M601\n; rolypoly: end of pause\n;LAYER_CHANGE\n", block),
+            std::string::npos);
   EXPECT_NE(pp.err.find("M601 inserted before the layer at z"), std::string::npos) << pp.err;
   for (const fs::directory_entry& e : fs::directory_iterator(dir_->path()))
-    EXPECT_EQ(e.path().filename().string().find(".rolypoly-pause"), std::string::npos) << "left a copy behind";
+    EXPECT_EQ(e.path().filename().string().find(".rolypoly-pause"), std::string::npos)
+        << "left a copy behind";
   // Twice: nothing changes.
-  test::CommandResult again = test::run_command({kCli, "postprocess", gcode, "--design", design, "--max-off-axis", "1"});
+  test::CommandResult again =
+      test::run_command({kCli, "postprocess", gcode, "--design", design, "--max-off-axis", "1"});
   EXPECT_EQ(again.exit_code, 0) << again.err;
   EXPECT_NE(again.out.find("already post-processed"), std::string::npos) << again.out;
   EXPECT_EQ(read_text(gcode), first);
@@ -230,7 +242,8 @@ TEST_F(WeightPocketPrusaSlicer, PostprocessOfGcodeWithoutTheCavityLayersLeavesIt
   const std::string gcode = dir_->file("short.gcode");
   { std::ofstream(gcode, std::ios::binary) << full.substr(0, cut); }
   const std::string before = read_text(gcode);
-  test::CommandResult pp = test::run_command({kCli, "postprocess", gcode, "--design", folder_ + "/design.json", "-q"});
+  test::CommandResult pp =
+      test::run_command({kCli, "postprocess", gcode, "--design", folder_ + "/design.json", "-q"});
   EXPECT_NE(pp.exit_code, 0);
   EXPECT_EQ(read_text(gcode), before);
 }
