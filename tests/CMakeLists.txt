@@ -16,7 +16,17 @@ target_compile_definitions(rolypoly_tests PRIVATE
 add_dependencies(rolypoly_tests rolypoly)
 # Integration tests shell out to the CLI, the slicers and pseudo-terminals: run them
 # one at a time per test (ctest -j still parallelises across tests).
-gtest_discover_tests(rolypoly_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# Suites whose fixture designs and slices a toy once (SetUpTestSuite) run as one ctest test
+# each: as separate processes, every test would repeat the 10–30 s of slicing.
+set(ROLYPOLY_SHARED_FIXTURE_SUITES PostprocessPrusaSlicer VerifyPrusaSlicer SliceCommand CuraPlugin
+    WeightPocketPrusaSlicer)
+list(JOIN ROLYPOLY_SHARED_FIXTURE_SUITES ".*:" shared_filter)
+gtest_discover_tests(rolypoly_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+                     TEST_FILTER "-${shared_filter}.*")
+foreach(suite ${ROLYPOLY_SHARED_FIXTURE_SUITES})
+  add_test(NAME ${suite}.all COMMAND rolypoly_tests --gtest_filter=${suite}.*)
+  set_tests_properties(${suite}.all PROPERTIES TIMEOUT 1200)
+endforeach()
 
 if(ROLYPOLY_FUZZ)
   add_subdirectory(fuzz)
