@@ -87,9 +87,6 @@ PlateBox base_plate_box(const DesignRecord& design, const RigidMap& base_to_plat
 // Moments about the plate origin → moments about the toy origin, p_toy = Rᵀ(p − t).
 mass::Moments plate_to_toy(const mass::Moments& plate, const RigidMap& toy_to_plate);
 
-// Moments about the plate origin → moments about the toy origin, p_toy = Rᵀ(p − t).
-mass::Moments plate_to_toy(const mass::Moments& plate, const RigidMap& toy_to_plate);
-
 // Errors: kParse with `name` when the JSON is malformed or misses a needed field.
 Result<DesignRecord> parse_design_record(std::string_view json_text, std::string_view name);
 
