@@ -36,6 +36,8 @@ const std::vector<std::pair<std::string, Entry>>& targets() {
       {"gcode_file", run_gcode_file},
       {"printer_reply", run_printer_reply},
       {"protocol", run_protocol},
+      {"3mf_xml", run_threemf_xml},
+      {"design_record", run_design_record},
   };
   return kTargets;
 }
@@ -107,6 +109,12 @@ TEST(FuzzRegression, PrinterRepliesAreAnsweredWithoutCrash) {
   run_all("printer_reply", targets()[9].second);
 }
 TEST(FuzzRegression, ProtocolSurvivesAnyPrinter) { run_all("protocol", targets()[10].second); }
+TEST(FuzzRegression, ThreeMfModelXmlIsAnsweredWithoutCrash) {
+  run_all("3mf_xml", targets()[11].second);
+}
+TEST(FuzzRegression, DesignRecordsAreAnsweredWithoutCrash) {
+  run_all("design_record", targets()[12].second);
+}
 
 }  // namespace
 }  // namespace rolypoly::fuzz

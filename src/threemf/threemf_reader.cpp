@@ -3,9 +3,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <map>
 #include <memory>
+#include <optional>
 #include <pugixml.hpp>
 #include <unordered_map>
 
@@ -96,10 +98,44 @@ struct Part {
   }
 };
 
+// Where the parts come from: a zip archive, or one model part given as XML (the model
+// alone, so that its reading can be fuzzed and tested apart from the archive).
+class Package {
+ public:
+  explicit Package(ZipReader zip) : zip_(std::move(zip)) {}
+  explicit Package(std::string_view model_xml)
+      : model_names_{std::string(kModelPart)}, model_xml_(model_xml) {}
+
+  const std::vector<std::string>& entry_names() const {
+    return zip_ ? zip_->entry_names() : model_names_;
+  }
+  std::optional<std::size_t> find(std::string_view entry_name) const {
+    if (zip_) return zip_->find(entry_name);
+    if (entry_name.size() != kModelPart.size()) return std::nullopt;
+    for (std::size_t i = 0; i < kModelPart.size(); ++i) {
+      const auto c = static_cast<unsigned char>(entry_name[i]);
+      if (std::tolower(c) != std::tolower(static_cast<unsigned char>(kModelPart[i])))
+        return std::nullopt;
+    }
+    return 0;
+  }
+  Result<std::string> read(std::size_t index) {
+    if (zip_) return zip_->read(index);
+    return std::string(model_xml_);
+  }
+
+  static constexpr std::string_view kModelPart = "3D/3dmodel.model";
+
+ private:
+  std::optional<ZipReader> zip_;
+  std::vector<std::string> model_names_;
+  std::string_view model_xml_;
+};
+
 class Reader {
  public:
-  Reader(ZipReader zip, std::string_view name, const mesh::ReadLimits& limits)
-      : zip_(std::move(zip)), name_(name), limits_(limits) {}
+  Reader(Package package, std::string_view name, const mesh::ReadLimits& limits)
+      : package_(std::move(package)), name_(name), limits_(limits) {}
 
   Result<std::vector<BuildObject>> run();
 
@@ -118,7 +154,7 @@ class Reader {
   Status append_mesh(const Part& part, std::uint64_t object_id, pugi::xml_node mesh_node,
                      const Affine& transform, mesh::TriangleMesh& out);
 
-  ZipReader zip_;
+  Package package_;
   std::string name_;
   mesh::ReadLimits limits_;
   std::map<std::string, std::unique_ptr<Part>> parts_;        // by lower-case path
@@ -144,8 +180,8 @@ std::string_view local_name(std::string_view qualified) {
 Result<std::string> Reader::find_root_part() {
   // The package's relationships name the model part; a package without them (or with
   // a broken one) falls back to the usual names.
-  if (const auto rels = zip_.find("_rels/.rels")) {
-    Result<std::string> text = zip_.read(*rels);
+  if (const auto rels = package_.find("_rels/.rels")) {
+    Result<std::string> text = package_.read(*rels);
     if (!text) return text.error();
     pugi::xml_document doc;
     if (doc.load_buffer(text->data(), text->size(), pugi::parse_default, pugi::encoding_utf8)) {
@@ -154,12 +190,12 @@ Result<std::string> Reader::find_root_part() {
         if (trim(r.attribute("Type").value()) != kModelRelationship) continue;
         std::string_view target = trim(r.attribute("Target").value());
         while (!target.empty() && target.front() == '/') target.remove_prefix(1);
-        if (zip_.find(target)) return std::string(target);
+        if (package_.find(target)) return std::string(target);
       }
     }
   }
-  if (zip_.find("3D/3dmodel.model")) return std::string("3D/3dmodel.model");
-  for (const std::string& entry : zip_.entry_names()) {
+  if (package_.find("3D/3dmodel.model")) return std::string("3D/3dmodel.model");
+  for (const std::string& entry : package_.entry_names()) {
     if (entry.size() > 6 && lower(entry.substr(entry.size() - 6)) == ".model") return entry;
   }
   return make_error(ErrorCode::kParse,
@@ -173,7 +209,7 @@ Result<Part*> Reader::load_part(std::string_view path, const Part* from, pugi::x
   while (!clean.empty() && clean.front() == '/') clean.remove_prefix(1);
   const std::string key = lower(clean);
   if (auto it = parts_.find(key); it != parts_.end()) return it->second.get();
-  const auto index = zip_.find(clean);
+  const auto index = package_.find(clean);
   if (!index) {
     const std::string message = fmt::format(
         "the model part {} is not in the archive; the file is damaged", quote_token(path));
@@ -181,8 +217,8 @@ Result<Part*> Reader::load_part(std::string_view path, const Part* from, pugi::x
     return make_error(ErrorCode::kParse, message, name_);
   }
   auto part = std::make_unique<Part>();
-  part->path = zip_.entry_names()[*index];
-  Result<std::string> text = zip_.read(*index);
+  part->path = package_.entry_names()[*index];
+  Result<std::string> text = package_.read(*index);
   if (!text) return text.error();
   part->text = std::move(*text);
   const pugi::xml_parse_result parsed = part->doc.load_buffer(
@@ -316,7 +352,15 @@ Status Reader::append_mesh(const Part& part, std::uint64_t object_id, pugi::xml_
                                   limits_.max_vertices));
     }
     ++vertices_;
-    out.vertices.push_back(transform.apply(Vec3(xyz[0], xyz[1], xyz[2])));
+    // Finite coordinates and finite transforms can still overflow together.
+    const Vec3 placed = transform.apply(Vec3(xyz[0], xyz[1], xyz[2]));
+    if (!placed.allFinite()) {
+      return error_at(ErrorCode::kParse, part, v,
+                      fmt::format("vertex {} of object {} is beyond any finite coordinate once "
+                                  "the unit and the transforms are applied; the file is damaged",
+                                  out.vertices.size() - base, object_id));
+    }
+    out.vertices.push_back(placed);
   }
   const std::uint64_t count = out.vertices.size() - base;
   // A mirroring transform turns the triangles inside out: reverse them to stay outward.
@@ -484,7 +528,21 @@ Result<std::vector<BuildObject>> read_3mf_objects(std::string_view bytes,
   }
   Result<ZipReader> zip = ZipReader::open(bytes, name_for_errors);
   if (!zip) return zip.error();
-  Reader reader(std::move(*zip), name_for_errors, mesh::detail::effective_limits(limits));
+  Reader reader(Package(std::move(*zip)), name_for_errors,
+                mesh::detail::effective_limits(limits));
+  return reader.run();
+}
+
+Result<std::vector<BuildObject>> read_3mf_model_xml(std::string_view xml,
+                                                    std::string_view name_for_errors,
+                                                    const mesh::ReadLimits& limits) {
+  if (xml.size() > limits.max_file_bytes) {
+    return make_error(ErrorCode::kLimit,
+                      fmt::format("the model has {} bytes, more than the limit of {} bytes",
+                                  xml.size(), limits.max_file_bytes),
+                      std::string(name_for_errors));
+  }
+  Reader reader(Package(xml), name_for_errors, mesh::detail::effective_limits(limits));
   return reader.run();
 }
 

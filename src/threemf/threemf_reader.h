@@ -37,4 +37,11 @@ Result<std::vector<BuildObject>> read_3mf_objects(std::string_view bytes,
                                                   std::string_view name_for_errors,
                                                   const mesh::ReadLimits& limits = {});
 
+// The model XML alone, read as the part 3D/3dmodel.model of a package that holds nothing
+// else (no zip, no relationships): the XML level of the reader, for fuzzing and tests.
+// Build items naming another part (production extension) find none: kParse.
+Result<std::vector<BuildObject>> read_3mf_model_xml(std::string_view xml,
+                                                    std::string_view name_for_errors,
+                                                    const mesh::ReadLimits& limits = {});
+
 }  // namespace rolypoly::threemf

@@ -16,7 +16,7 @@ foreach(lib rolypoly_lib rolypoly_printer)
 endforeach()
 
 set(ROLYPOLY_FUZZ_TARGETS stl obj off ply 3mf mesh_validate profiles gcode_line gcode_file
-    printer_reply protocol)
+    printer_reply protocol 3mf_xml design_record)
 foreach(target ${ROLYPOLY_FUZZ_TARGETS})
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_include_directories(fuzz_${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -19,6 +19,8 @@
 #include "print_model/profiles.h"
 #include "printer/protocol.h"
 #include "printer/reply.h"
+#include "threemf/threemf_reader.h"
+#include "verify/verify.h"
 
 namespace rolypoly::fuzz {
 
@@ -60,6 +62,50 @@ inline std::string run_mesh(std::string_view bytes, std::string_view format) {
   auto result = mesh::read_mesh_from_memory(bytes, format, "fuzz", limits);
   if (!result) return error_is_placed(result.error()) ? "" : "an error without message or place";
   return check_mesh(*result, limits);
+}
+
+// The 3MF model XML without the zip around it (threemf::read_3mf_model_xml), so that the
+// fuzzer's mutations reach the XML reading instead of dying in the deflate stream.
+inline std::string run_threemf_xml(std::string_view xml) {
+  const mesh::ReadLimits limits = fuzz_read_limits();
+  auto result = threemf::read_3mf_model_xml(xml, "fuzz.3mf", limits);
+  if (!result) return error_is_placed(result.error()) ? "" : "an error without message or place";
+  std::size_t triangles = 0;
+  for (const threemf::BuildObject& object : *result) {
+    if (object.name.empty()) return "a build object without a name";
+    triangles += object.mesh.triangles.size();
+    for (const auto& v : object.mesh.vertices) {
+      if (!std::isfinite(v.x()) || !std::isfinite(v.y()) || !std::isfinite(v.z()))
+        return "an accepted object has a non-finite coordinate";
+    }
+    for (const auto& t : object.mesh.triangles) {
+      for (std::uint32_t i : t) {
+        if (i >= object.mesh.vertices.size()) return "an accepted object has an out-of-range index";
+      }
+    }
+  }
+  if (triangles == 0) return "an accepted build has no triangles";
+  if (triangles > limits.max_triangles) return "more triangles than max_triangles";
+  return {};
+}
+
+// design.json as rolypoly verify reads it (verify::parse_design_record): what it accepts
+// must hold what verify relies on (a positive density, base and grid, cells on the grid).
+inline std::string run_design_record(std::string_view json) {
+  auto result = verify::parse_design_record(json, "fuzz.json");
+  if (!result) return error_is_placed(result.error()) ? "" : "an error without message or place";
+  const verify::DesignRecord& r = *result;
+  if (!(r.density_g_cm3 > 0) || !(r.base.a_per_mm > 0) || !(r.base.radius_mm > 0) ||
+      !(r.cell_mm > 0) || r.nx <= 0 || r.ny <= 0 || r.nz <= 0)
+    return "an accepted record with a non-positive density, base or grid";
+  const long long cells = static_cast<long long>(r.nx) * r.ny * r.nz;
+  for (const verify::DesignRegion& region : r.regions) {
+    for (int c : region.cells) {
+      if (c < 0 || c >= cells) return "an accepted region cell off the grid";
+    }
+  }
+  (void)verify::base_plate_box(r, r.base_to_plate);
+  return {};
 }
 
 // Reads (format from the content) and validates; self-intersections only on small soups,
