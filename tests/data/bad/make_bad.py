@@ -124,3 +124,43 @@ write("no_moves.gcode", "; only a comment\nM104 S200\n")
 # Profiles.
 write("truncated_material.json", '{"kind": "material", "name": "PLA", "density_g_cm3": 1.2')
 write("negative_density.json", '{"kind": "material", "name": "PLA", "density_g_cm3": -1.24}')
+
+# One small mesh a defect class of ../shared/meshes (MANIFEST.md), on a 10 mm cube
+# (outward triangles) and tetrahedra. bad_input_test.cpp runs `rolypoly design` on each.
+CUBE_V = [(x, y, z) for z in (0, 10) for y in (0, 10) for x in (0, 10)]
+CUBE_F = [(0, 2, 3), (0, 3, 1), (4, 5, 7), (4, 7, 6), (0, 1, 5), (0, 5, 4),
+          (2, 6, 7), (2, 7, 3), (0, 4, 6), (0, 6, 2), (1, 3, 7), (1, 7, 5)]
+
+
+def obj(vertices, faces, comment):
+    s = "# %s\n" % comment
+    s += "".join("v %g %g %g\n" % v for v in vertices)
+    return s + "".join("f %d %d %d\n" % tuple(i + 1 for i in f) for f in faces)
+
+
+def moved(vertices, dx, dy=0, dz=0):
+    return [(x + dx, y + dy, z + dz) for x, y, z in vertices]
+
+
+def two(vertices_a, faces_a, vertices_b, faces_b):
+    n = len(vertices_a)
+    return vertices_a + vertices_b, faces_a + [tuple(i + n for i in f) for f in faces_b]
+
+
+TET10_V = [(0, 0, 0), (10, 0, 0), (0, 10, 0), (0, 0, 10)]
+write("open.obj", obj(CUBE_V, CUBE_F[2:], "a cube without its bottom face: a hole"))
+# Two tetrahedra sharing the edge (0,0,0)-(0,0,10): four triangles on one edge.
+v, f = two(TET10_V, TET_F, [(0, 0, 0), (-10, 0, 0), (0, -10, 0), (0, 0, 10)], TET_F)
+write("non_manifold_edge.obj", obj(v, f, "two tetrahedra sharing one edge"))
+# Two tetrahedra touching at the vertex (0,0,0) only: a bow-tie.
+v, f = two(TET10_V, TET_F, [(-x, -y, -z) for x, y, z in TET10_V], TET_F)
+write("non_manifold_vertex.obj", obj(v, f, "two tetrahedra sharing one vertex"))
+write("inverted.obj", obj(CUBE_V, [(a, c, b) for a, b, c in CUBE_F], "a cube turned inside out"))
+write("inconsistent.obj", obj(CUBE_V, [(a, c, b) for a, b, c in CUBE_F[:2]] + CUBE_F[2:],
+                              "a cube with its bottom face flipped"))
+v, f = two(CUBE_V, CUBE_F, moved(CUBE_V, 5, 5, 5), CUBE_F)
+write("self_intersecting.obj", obj(v, f, "two cubes pushed into each other"))
+write("degenerate.obj", obj(CUBE_V + [(5, 0, 0)], CUBE_F + [(0, 8, 1), (2, 2, 6)],
+                            "a cube with a zero-area sliver on an edge and a repeated index"))
+v, f = two(CUBE_V, CUBE_F, moved(CUBE_V, 30), CUBE_F)
+write("several_shells.obj", obj(v, f, "two cubes side by side"))
