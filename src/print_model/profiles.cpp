@@ -1,5 +1,6 @@
 #include "print_model/profiles.h"
 
+#include <cstdint>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -45,12 +46,12 @@ Result<int> count(const json& doc, const char* key, std::string_view name, int m
   if (it == doc.end() || !it->is_number_integer())
     return make_error(ErrorCode::kParse, fmt::format("missing whole number \"{}\"", key),
                       std::string(name));
-  const int v = it->get<int>();
+  const std::int64_t v = it->get<std::int64_t>();
   if (v < 0 || v > max)
     return make_error(ErrorCode::kParse,
                       fmt::format("\"{}\" must be between 0 and {}, is {}", key, max, v),
                       std::string(name));
-  return v;
+  return static_cast<int>(v);
 }
 
 std::string text_field(const json& doc, const char* key, std::string fallback) {

@@ -6,7 +6,10 @@
 #include <array>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <cstdint>
 #include <fstream>
+#include <limits>
+#include <stdexcept>
 #include <sstream>
 #include <unordered_map>
 
@@ -17,6 +20,16 @@ namespace rolypoly::verify {
 namespace {
 
 using nlohmann::json;
+
+// An integer field: a JSON integer within int's range (a float or a huge number would be
+// undefined behaviour in the conversion).
+int int_field(const json& j) {
+  if (!j.is_number_integer()) throw std::invalid_argument("expected an integer");
+  const auto v = j.get<std::int64_t>();
+  if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+    throw std::invalid_argument("integer out of range");
+  return static_cast<int>(v);
+}
 
 Vec3 vec3(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
 
@@ -90,15 +103,15 @@ Result<DesignRecord> parse_design_record(std::string_view json_text, std::string
     const json& g = d.at("grid");
     r.grid_origin_mm = vec3(g.at("origin_mm"));
     r.cell_mm = g.at("cell_mm").get<double>();
-    r.nx = g.at("nx").get<int>();
-    r.ny = g.at("ny").get<int>();
-    r.nz = g.at("nz").get<int>();
+    r.nx = int_field(g.at("nx"));
+    r.ny = int_field(g.at("ny"));
+    r.nz = int_field(g.at("nz"));
     for (const json& reg : d.at("regions")) {
       DesignRegion region;
       region.nominal_percent = reg.at("nominal_infill_percent").get<double>();
       region.fraction = reg.at("volume_fraction").get<double>();
       region.infill_volume_mm3 = reg.at("infill_volume_mm3").get<double>();
-      region.cells = reg.at("cells").get<std::vector<int>>();
+      for (const json& c : reg.at("cells")) region.cells.push_back(int_field(c));
       r.regions.push_back(std::move(region));
     }
     if (d.contains("plate") && d.at("plate").contains("objects")) {
@@ -119,7 +132,7 @@ Result<DesignRecord> parse_design_record(std::string_view json_text, std::string
       p.weight.kind = kind == "coins" ? design::WeightKind::kCoins : design::WeightKind::kSteelBall;
       p.weight.name = w.at("name").get<std::string>();
       p.weight.item_mass_g = w.at("item_mass_g").get<double>();
-      p.weight.count = w.at("count").get<int>();
+      p.weight.count = int_field(w.at("count"));
       p.weight.diameter_mm = w.at("diameter_mm").get<double>();
       p.weight.thickness_mm = w.at("thickness_mm").get<double>();
       p.wall_mm = w.at("wall_mm").get<double>();
@@ -144,6 +157,10 @@ Result<DesignRecord> parse_design_record(std::string_view json_text, std::string
         r.base_plastic_com_mm = (r.base_mass_g * r.base_com_mm - w.first) / r.base_plastic_mass_g;
     }
   } catch (const json::exception& e) {
+    return make_error(ErrorCode::kParse,
+                      std::string("not a rolypoly design record (design.json): ") + e.what(),
+                      std::string(name));
+  } catch (const std::invalid_argument& e) {
     return make_error(ErrorCode::kParse,
                       std::string("not a rolypoly design record (design.json): ") + e.what(),
                       std::string(name));
