@@ -18,9 +18,7 @@ namespace {
 
 const std::string kCli = ROLYPOLY_CLI_PATH;
 
-bool have_program(const std::string& name) {
-  return std::system(("command -v " + name + " >/dev/null 2>&1").c_str()) == 0;
-}
+using test::have_program;
 
 nlohmann::json read_json(const std::string& path) {
   std::ifstream in(path);

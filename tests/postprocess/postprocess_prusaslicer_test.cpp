@@ -24,16 +24,9 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kCli = ROLYPOLY_CLI_PATH;
 
-bool have_program(const std::string& name) {
-  return std::system(("command -v " + name + " >/dev/null 2>&1").c_str()) == 0;
-}
+using test::have_program;
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string read_text(const fs::path& p) { return test::read_text(p.string()); }
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> out;

@@ -12,20 +12,14 @@
 #include <sstream>
 #include <string>
 
+#include "support/run_command.h"
 #include "threemf/zip_archive.h"
 
 namespace rolypoly::slicer::test_support {
 
-inline bool have_program(const std::string& name) {
-  return std::system(("command -v " + name + " >/dev/null 2>&1").c_str()) == 0;
-}
+using ::rolypoly::test::have_program;
 
-inline std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+inline std::string read_text(const std::filesystem::path& p) { return ::rolypoly::test::read_text(p.string()); }
 
 inline void write_text(const std::filesystem::path& p, const std::string& text) {
   std::ofstream out(p, std::ios::binary);

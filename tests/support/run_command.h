@@ -15,6 +15,12 @@ struct CommandResult {
 // Runs argv[0] with the arguments, without a shell; environment additions as "KEY=VALUE".
 CommandResult run_command(const std::vector<std::string>& argv, const std::vector<std::string>& env = {});
 
+// Whether a program is on PATH (integration tests skip without their slicer).
+bool have_program(const std::string& name);
+
+// A whole file's bytes; "" when it cannot be read.
+std::string read_text(const std::string& path);
+
 // A fresh, empty temporary folder for one test, removed at exit of the object.
 class TempDir {
  public:
