@@ -53,12 +53,16 @@ Result<std::vector<CellDeposit>> measure_cells(const std::filesystem::path& gcod
   return out;
 }
 
+double e_value(std::string_view line, const NumberSpan& span) {
+  return std::strtod(std::string(line.substr(span.begin, span.end - span.begin)).c_str(), nullptr);
+}
+
 // Writes `gcode` with the plan's scales applied into `out`, old blocks dropped. E words of
 // sparse moves are scaled; with absolute E every later E word is shifted by what the
 // scaled moves added (G92 E resets that), since the firmware's E position moved with them.
 Status write_corrected(const std::filesystem::path& gcode, const UpperCells& cells,
                        double area_mm2, const std::vector<double>& scale, report::AtomicFile& out,
-                       const ProgressFn& progress) {
+                       BodyHash& hash, const ProgressFn& progress) {
   BlockTracker tracker;
   double offset = 0.0;  // E word units
   std::string edited;
@@ -75,7 +79,7 @@ Status write_corrected(const std::filesystem::path& gcode, const UpperCells& cel
             s += share * (cell < 0 ? 1.0 : scale[static_cast<std::size_t>(cell)]);
           const std::optional<NumberSpan> span = find_e_value(text);
           if (span && (std::abs(s - 1.0) > 1e-9 || (!line.e_relative && offset != 0.0))) {
-            const double word = std::strtod(std::string(text.substr(span->begin, span->end - span->begin)).c_str(), nullptr);
+            const double word = e_value(text, *span);
             const double delta = line.e_relative ? word : line.move->e / (line.inches ? kInch : 1.0);
             const double added = (s - 1.0) * delta;
             edited = with_e_value(text, *span, line.e_relative ? word * s : word + offset + added);
@@ -84,11 +88,12 @@ Status write_corrected(const std::filesystem::path& gcode, const UpperCells& cel
           }
         } else if (line.motion_with_e && !line.e_relative && offset != 0.0) {
           if (const std::optional<NumberSpan> span = find_e_value(text)) {
-            const double word = std::strtod(std::string(text.substr(span->begin, span->end - span->begin)).c_str(), nullptr);
+            const double word = e_value(text, *span);
             edited = with_e_value(text, *span, word + offset);
             text = edited;
           }
         }
+        hash.add_line(text);
         if (Status w = out.write(text); !w.ok()) return w;
         return out.write("\n");
       },
@@ -190,6 +195,7 @@ Result<PostprocessResult> postprocess_gcode(const std::filesystem::path& gcode,
   const double area = filament_area_mm2(b);
   std::string correction = "none needed";
   std::optional<report::AtomicFile> corrected;
+  BodyHash corrected_hash;  // of the corrected file, hashed as it is written
   if (needs && !options.correct) correction = "needed but not allowed (--no-correct)";
   if (needs && options.correct) {
     auto deposits = measure_cells(gcode, cells, area, progress);
@@ -214,7 +220,7 @@ Result<PostprocessResult> postprocess_gcode(const std::filesystem::path& gcode,
         auto temp = report::AtomicFile::create(gcode);
         if (!temp) return write_failure(temp.error());
         corrected.emplace(std::move(*temp));
-        Status w = write_corrected(gcode, cells, area, p.scale, *corrected, progress);
+        Status w = write_corrected(gcode, cells, area, p.scale, *corrected, corrected_hash, progress);
         if (!w.ok()) return w.error().code == ErrorCode::kIo ? write_failure(w.error()) : w.error();
         if (Status f = corrected->flush(); !f.ok()) return write_failure(f.error());
         auto after = verify::verify_print(corrected->temp_path(), design, options.read, progress);
@@ -253,11 +259,10 @@ Result<PostprocessResult> postprocess_gcode(const std::filesystem::path& gcode,
     return result;  // `corrected` is discarded: the slicer's file stays as it was
   }
 
-  // The body hash of what the final file holds outside the block.
+  // The body hash of what the final file holds outside the block: the corrected file's,
+  // hashed while it was written, or the slicer's, hashed by the first scan.
   const std::filesystem::path source = corrected ? corrected->temp_path() : gcode;
-  Result<BlockScan> body = scan_block(source);
-  if (!body) return body.error();
-  result.entries.emplace_back("body_hash", BodyHash::text(body->body_hash));
+  result.entries.emplace_back("body_hash", BodyHash::text(corrected ? corrected_hash.value() : scan->body_hash));
   auto final_file = report::AtomicFile::create(gcode);
   if (!final_file) return write_failure(final_file.error());
   if (Status w = write_with_block(source, format_block(result.entries, options.version), *final_file); !w.ok())
