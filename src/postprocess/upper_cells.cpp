@@ -22,14 +22,9 @@ Vec3 UpperCells::to_toy(const Vec3& plate_mm) const {
 
 int UpperCells::cell_of(const Vec3& plate_mm) const {
   if (base_box_.contains(plate_mm)) return -1;
-  const verify::DesignRecord& d = *design_;
-  const Vec3 g = (to_toy(plate_mm) - d.grid_origin_mm) / d.cell_mm;
-  const double i = std::floor(g.x()), j = std::floor(g.y()), k = std::floor(g.z());
-  if (!(i >= 0 && j >= 0 && k >= 0 && i < d.nx && j < d.ny && k < d.nz)) return -1;
-  const std::size_t c = static_cast<std::size_t>(i) +
-                        static_cast<std::size_t>(d.nx) *
-                            (static_cast<std::size_t>(j) + static_cast<std::size_t>(d.ny) * static_cast<std::size_t>(k));
-  return correctable_[c] ? static_cast<int>(c) : -1;
+  const int c = verify::upper_grid_cell(*design_, upper_, plate_mm);
+  if (c < 0) return -1;
+  return correctable_[static_cast<std::size_t>(c)] ? c : -1;
 }
 
 }  // namespace rolypoly::postprocess

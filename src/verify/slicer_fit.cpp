@@ -40,11 +40,8 @@ Result<SlicedCells> measure_sliced_cells(const std::filesystem::path& gcode, con
   options.region_step_mm = 0.25;
   options.region_of = [=](const Vec3& p) {
     if (base_box.contains(p)) return base;
-    const Vec3 t = upper_map.rotation.transpose() * (p - upper_map.translation_mm);
-    const Vec3 g = (t - dp->grid_origin_mm) / dp->cell_mm;
-    const double i = std::floor(g.x()), j = std::floor(g.y()), k = std::floor(g.z());
-    if (!(i >= 0 && j >= 0 && k >= 0 && i < dp->nx && j < dp->ny && k < dp->nz)) return elsewhere;
-    return static_cast<int>(i + dp->nx * (j + dp->ny * k));
+    const int c = upper_grid_cell(*dp, upper_map, p);
+    return c < 0 ? elsewhere : c;
   };
   auto measured = gcode::measure_gcode(gcode, options);
   if (!measured) return measured.error();

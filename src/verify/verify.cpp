@@ -208,6 +208,14 @@ mass::Moments plate_to_toy(const mass::Moments& plate, const RigidMap& m) {
   return out;
 }
 
+int upper_grid_cell(const DesignRecord& d, const RigidMap& upper_to_plate, const Vec3& plate_mm) {
+  const Vec3 t = upper_to_plate.rotation.transpose() * (plate_mm - upper_to_plate.translation_mm);
+  const Vec3 g = (t - d.grid_origin_mm) / d.cell_mm;
+  const double i = std::floor(g.x()), j = std::floor(g.y()), k = std::floor(g.z());
+  if (!(i >= 0 && j >= 0 && k >= 0 && i < d.nx && j < d.ny && k < d.nz)) return -1;
+  return static_cast<int>(i + d.nx * (j + d.ny * k));
+}
+
 PlateBox base_plate_box(const DesignRecord& design, const RigidMap& base_to_plate) {
   const double r = design.base.radius_mm, h = design.base.height_mm();
   PlateBox box{Vec3::Constant(1e300), Vec3::Constant(-1e300)};
@@ -292,12 +300,9 @@ Result<VerifyReport> verify_print(const std::filesystem::path& gcode_path,
   options.max_regions = static_cast<std::size_t>(n + 2);
   options.region_of = [=, &level_of_cell](const Vec3& p) {
     if (base_box.contains(p)) return n + 1;
-    const Vec3 t = upper_map.rotation.transpose() * (p - upper_map.translation_mm);
-    const Vec3 g = (t - dp->grid_origin_mm) / dp->cell_mm;
-    const long i = static_cast<long>(std::floor(g.x())), j = static_cast<long>(std::floor(g.y())),
-               k = static_cast<long>(std::floor(g.z()));
-    if (i < 0 || j < 0 || k < 0 || i >= dp->nx || j >= dp->ny || k >= dp->nz) return n;
-    const int l = level_of_cell[static_cast<std::size_t>(i + dp->nx * (j + dp->ny * k))];
+    const int c = upper_grid_cell(*dp, upper_map, p);
+    if (c < 0) return n;
+    const int l = level_of_cell[static_cast<std::size_t>(c)];
     return l < 0 ? n : l;
   };
   report.upper_to_plate = upper_map;

@@ -84,6 +84,9 @@ Result<DesignRecord> load_design_record(const std::filesystem::path& path);
 
 PlateBox base_plate_box(const DesignRecord& design, const RigidMap& base_to_plate);
 
+// The design grid cell (i + nx·(j + ny·k)) of U that holds a plate point, or −1 off the grid.
+int upper_grid_cell(const DesignRecord& design, const RigidMap& upper_to_plate, const Vec3& plate_mm);
+
 // Moments about the plate origin → moments about the toy origin, p_toy = Rᵀ(p − t).
 mass::Moments plate_to_toy(const mass::Moments& plate, const RigidMap& toy_to_plate);
 
