@@ -14,7 +14,7 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kCli = ROLYPOLY_CLI_PATH;
 const fs::path kExample = fs::path(ROLYPOLY_SOURCE_DIR) / "examples" / "spot.stl";
-const fs::path kShared = ROLYPOLY_SHARED_MESHES_DIR;
+const fs::path kMeshes = fs::path(ROLYPOLY_TEST_DATA_DIR) / "mesh";
 
 nlohmann::json read_json(const std::string& path) {
   std::ifstream in(path);
@@ -85,10 +85,9 @@ TEST(DesignCommand, MissingFileIsAClearErrorWithExitCode3) {
 }
 
 TEST(DesignCommand, OpenMeshIsRefusedWithExitCode4AndItsDefects) {
-  if (!fs::exists(kShared / "spot_holes.stl")) GTEST_SKIP() << "shared meshes absent";
   test::TempDir dir;
   const test::CommandResult r =
-      test::run_command({kCli, "design", (kShared / "spot_holes.stl").string(), "--up", "+y",
+      test::run_command({kCli, "design", (kMeshes / "spot_holes.stl").string(), "--up", "+y",
                          "--height", "80", "-o", dir.file("o")});
   EXPECT_EQ(r.exit_code, 4) << r.err;
   EXPECT_NE(r.err.find("open boundary"), std::string::npos) << r.err;
@@ -110,7 +109,6 @@ struct SharedMesh {
 // Every clean mesh of ../shared/meshes designs into a toy that rights itself at 60, 90
 // and 120 mm (issue 6); the large bunny is left to the benchmark.
 TEST(DesignCommand, EveryCleanSharedMeshRightsItselfAtThreeSizes) {
-  if (!fs::exists(kShared)) GTEST_SKIP() << "shared meshes absent";
   const SharedMesh clean[] = {{"spot.stl", "+y"},        {"homer.stl", "+y"},
                               {"cactus.stl", "+z"},      {"screwdriver.stl", "+z"},
                               {"lion_vase.stl", "+y"},   {"teapot_closed.stl", "+y"},
@@ -119,7 +117,7 @@ TEST(DesignCommand, EveryCleanSharedMeshRightsItselfAtThreeSizes) {
     for (const char* height : {"60", "90", "120"}) {
       test::TempDir dir;
       const test::CommandResult r =
-          test::run_command({kCli, "design", (kShared / m.file).string(), "--up", m.up, "--height",
+          test::run_command({kCli, "design", (kMeshes / m.file).string(), "--up", m.up, "--height",
                              height, "-o", dir.file("o"), "-q"});
       EXPECT_EQ(r.exit_code, 0) << m.file << " at " << height << " mm:\n" << r.err << r.out;
     }
@@ -127,13 +125,12 @@ TEST(DesignCommand, EveryCleanSharedMeshRightsItselfAtThreeSizes) {
 
 // Every broken mesh gets a clear error naming the file, or a reported repair; no crash.
 TEST(DesignCommand, EveryBrokenSharedMeshGetsAClearErrorOrARepair) {
-  if (!fs::exists(kShared)) GTEST_SKIP() << "shared meshes absent";
   for (const char* f :
        {"bunny_zipper.stl", "utah_teapot_newell.stl", "owl_bottom_t10k_49884.stl", "spot_holes.stl",
         "spot_defects.stl", "spot_overlap.stl", "spot_flipped.stl"}) {
     test::TempDir dir;
     const test::CommandResult r = test::run_command(
-        {kCli, "design", (kShared / f).string(), "--height", "80", "-o", dir.file("o")});
+        {kCli, "design", (kMeshes / f).string(), "--height", "80", "-o", dir.file("o")});
     EXPECT_LT(r.exit_code, 128) << f << " crashed:\n" << r.err;
     if (r.exit_code == 0) {
       EXPECT_NE(r.err.find("repaired"), std::string::npos) << f;

@@ -69,8 +69,8 @@ TEST(ReadStl, AsciiBoxReadsTheSameTrianglesAsBinary) {
 }
 
 TEST(ReadStl, AsciiAndBinaryAgreeOnSpot) {
-  const std::filesystem::path spot = std::filesystem::path(ROLYPOLY_SHARED_MESHES_DIR) / "spot.stl";
-  if (!std::filesystem::exists(spot)) GTEST_SKIP() << spot << " is not present";
+  const std::filesystem::path spot =
+      std::filesystem::path(ROLYPOLY_TEST_DATA_DIR) / "mesh/spot.stl";
   const Result<TriangleMesh> binary = read_mesh(spot);
   ASSERT_TRUE(binary.ok()) << binary.error().describe();
   EXPECT_EQ(binary->triangles.size(), 5856u);
@@ -83,20 +83,25 @@ TEST(ReadStl, AsciiAndBinaryAgreeOnSpot) {
   EXPECT_TRUE(same_soup(*ascii, *binary, 1e-7));
 }
 
-TEST(ReadStl, LargeBinaryFileLoadsQuickly) {
-  const std::filesystem::path bunny =
-      std::filesystem::path(ROLYPOLY_SHARED_MESHES_DIR) / "bunny_576k.stl";
-  if (!std::filesystem::exists(bunny)) GTEST_SKIP() << bunny << " is not present";
-  const auto start = std::chrono::steady_clock::now();
-  const Result<TriangleMesh> read = read_mesh(bunny);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+// Load time of a large file is measured by tests/bench (BM_BunnyLoad), not here.
+TEST(ReadStl, LargeBinaryFileReadsEveryTriangle) {
+  // 600,000 triangles, generated: a strip of boxes written as one binary STL.
+  TriangleMesh big;
+  for (int i = 0; i < 50000; ++i) {
+    const TriangleMesh box = test::box_mesh(Vec3(i, 0, 0), Vec3(i + 0.5, 1, 1));
+    const auto base = static_cast<std::uint32_t>(big.vertices.size());
+    big.vertices.insert(big.vertices.end(), box.vertices.begin(), box.vertices.end());
+    for (auto t : box.triangles) {
+      for (auto& v : t) v += base;
+      big.triangles.push_back(t);
+    }
+  }
+  test::io::TempDir dir;
+  test::io::write_bytes(dir / "big.stl", binary_stl(big));
+  const Result<TriangleMesh> read = read_mesh(dir / "big.stl");
   ASSERT_TRUE(read.ok()) << read.error().describe();
-  EXPECT_EQ(read->triangles.size(), 576184u);
-  RecordProperty("load_ms", static_cast<int>(seconds * 1000));
-  // The target is well under 0.3 s in Release; the bound is loose for sanitizer builds
-  // and a busy machine.
-  EXPECT_LT(seconds, 2.0);
+  EXPECT_EQ(read->triangles.size(), 600000u);
+  EXPECT_TRUE(same_soup(*read, big));
 }
 
 TEST(ReadStl, TruncatedBinaryReportsDeclaredAndActualSizes) {

@@ -440,7 +440,8 @@ TEST(Validate, ExtremeCoordinatesNeitherCrashNorChangeTheVerdict) {
   }
 }
 
-// --- The shared test meshes against MANIFEST.md ---------------------------------------
+// --- The test meshes of tests/data/mesh against their README (counts from the shared MANIFEST)
+// ---------------------------------------
 
 struct Expected {
   const char* file;
@@ -461,7 +462,6 @@ constexpr Expected kManifest[] = {
     {"bunny_zipper.stl", 223, 0, 0, 1, false, false},
     {"utah_teapot_newell.stl", 160, 0, 161, 4, false, false, 0, 0, true},
     {"owl_bottom_t10k_49884.stl", 0, 4, 617, 9, false, false},
-    {"bunny_576k.stl", 0, 0, 0, 2, true, false},
     {"spot_flipped.stl", 0, 0, 0, 1, true, true},
     {"spot_holes.stl", 54, 0, 0, 1, false, false},
     {"spot_defects.stl", 5, 5, 2, 2, false, false, 2, 2, true, true},  // sliver pinches a vertex
@@ -472,8 +472,8 @@ class SharedMeshes : public ::testing::TestWithParam<Expected> {};
 
 TEST_P(SharedMeshes, ReportMatchesTheManifest) {
   const Expected& e = GetParam();
-  const std::filesystem::path path = std::filesystem::path(ROLYPOLY_SHARED_MESHES_DIR) / e.file;
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent";
+  const std::filesystem::path path =
+      std::filesystem::path(ROLYPOLY_TEST_DATA_DIR) / "mesh" / e.file;
   const std::optional<TriangleMesh> soup = read_binary_stl(path);
   ASSERT_TRUE(soup.has_value()) << path;
   const ValidatedMesh v = validate_and_repair(*soup);
@@ -507,8 +507,7 @@ INSTANTIATE_TEST_SUITE_P(Validate, SharedMeshes, ::testing::ValuesIn(kManifest),
                          });
 
 TEST(Validate, SpotFlippedIsRepairedToTheMassPropertiesOfSpot) {
-  const std::filesystem::path dir(ROLYPOLY_SHARED_MESHES_DIR);
-  if (!std::filesystem::exists(dir / "spot.stl")) GTEST_SKIP() << dir << " is absent";
+  const std::filesystem::path dir = std::filesystem::path(ROLYPOLY_TEST_DATA_DIR) / "mesh";
   const ValidatedMesh spot = validate_and_repair(*read_binary_stl(dir / "spot.stl"));
   const ValidatedMesh flipped = validate_and_repair(*read_binary_stl(dir / "spot_flipped.stl"));
   ASSERT_TRUE(flipped.report.is_solid) << describe(flipped.report);
@@ -521,23 +520,7 @@ TEST(Validate, SpotFlippedIsRepairedToTheMassPropertiesOfSpot) {
               1e-12 * want.inertia_about_centroid().norm());
 }
 
-TEST(ValidateSpeed, Bunny576kTakesWellUnderTwoSecondsOfCpu) {
-#if !defined(__OPTIMIZE__) || defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP() << "timing needs an optimised build without sanitizers";
-#endif
-  const std::filesystem::path path =
-      std::filesystem::path(ROLYPOLY_SHARED_MESHES_DIR) / "bunny_576k.stl";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent";
-  std::optional<TriangleMesh> soup = read_binary_stl(path);
-  ASSERT_TRUE(soup.has_value());
-  // Processor time, so that other jobs on the machine do not count.
-  const std::clock_t start = std::clock();
-  const ValidatedMesh v = validate_and_repair(std::move(*soup));
-  const double seconds = static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
-  RecordProperty("cpu_seconds", std::to_string(seconds));
-  EXPECT_TRUE(v.report.is_solid);
-  EXPECT_LT(seconds, 2.0);
-}
+// Validation speed on the 576k-triangle bunny is measured by tests/bench (BM_BunnyValidate).
 
 }  // namespace
 }  // namespace rolypoly::mesh
