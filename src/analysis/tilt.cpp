@@ -6,7 +6,7 @@
 #include <cmath>
 #include <functional>
 
-#include "analysis/optimize_1d.h"
+#include "optimize_1d.h"
 
 namespace rolypoly::analysis {
 namespace {

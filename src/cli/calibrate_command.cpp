@@ -18,7 +18,7 @@
 #include "cli/exit_codes.h"
 #include "cli/terminal.h"
 #include "gcode/measure.h"
-#include "report/atomic_file.h"
+#include "core/atomic_file.h"
 #include "verify/calibration.h"
 
 namespace rolypoly::cli {
@@ -103,7 +103,7 @@ void run(const CalibrateArgs& args, CommandContext& context) {
   if (slicing || args.weighed_g.size() > 0) {
     std::error_code ec;
     std::filesystem::create_directories(work, ec);
-    if (Status s = report::write_file_atomically(work / "cube.stl", verify::cube_stl(cube.side_mm));
+    if (Status s = write_file_atomically(work / "cube.stl", verify::cube_stl(cube.side_mm));
         !s) {
       terminal.error(s.error());
       context.exit_code = kExitOutput;
@@ -173,7 +173,7 @@ void run(const CalibrateArgs& args, CommandContext& context) {
                 "{}_{}_0.4n_0.2l.json",
                 args.slicer == "prusa-slicer" ? "prusaslicer" : "curaengine", args.pattern))
           : std::filesystem::path(args.output);
-  if (Status s = report::write_file_atomically(out, text); !s) {
+  if (Status s = write_file_atomically(out, text); !s) {
     terminal.error(s.error());
     context.exit_code = kExitOutput;
     return;

@@ -20,8 +20,11 @@
 #include "design/weight_pocket.h"
 #include "mesh/mesh_reader.h"
 #include "mesh/validate.h"
-#include "report/design_record.h"
+#include <nlohmann/json.hpp>
+
+#include "record/make_record.h"
 #include "report/toy_report.h"
+#include "slicer/design_folder.h"
 
 namespace rolypoly::cli {
 namespace {
@@ -106,7 +109,7 @@ void print_material_choice(const design::BaseMaterialChoice& choice) {
         choice.gain->lean_per_0_1mm_glue_deg, choice.gain->base_mass_g);
 }
 
-void print_summary(const design::Design& d, const report::DesignInputs& in,
+void print_summary(const design::Design& d, const record::DesignInputs& in,
                    const mesh::ValidationReport& v, const std::filesystem::path& folder) {
   const design::ToyCheck& c = d.check;
   const auto& s = in.settings;
@@ -244,7 +247,7 @@ int run_design(const DesignArgs& a) {
     return fail(
         make_error(ErrorCode::kInvalidArgument, "--weights takes three numbers: λ_S,λ_P,λ_D"));
 
-  report::DesignInputs in;
+  record::DesignInputs in;
   in.mesh_file = a.mesh;
   in.units = a.units;
   in.height_mm = a.height_mm;
@@ -396,7 +399,7 @@ int run_design(const DesignArgs& a) {
       term.error(loop.error(), "the design folder holds the last round that was written");
       return exit_code_for(loop.error().code);
     }
-  } else if (Status w = report::write_design_folder(d, in, valid.report, folder); !w) {
+  } else if (Status w = slicer::write_design_folder(d, in, valid.report, folder); !w) {
     term.error(w.error());
     return kExitOutput;
   }
@@ -409,7 +412,7 @@ int run_design(const DesignArgs& a) {
     return kExitOutput;
   }
   if (a.json) {
-    fmt::print("{}\n", report::design_json(d, in, valid.report).dump(2));
+    fmt::print("{}\n", record::to_json(record::make_design_record(d, in, valid.report)).dump(2));
   } else {
     print_summary(d, in, valid.report, folder);
     if (choice) print_material_choice(*choice);

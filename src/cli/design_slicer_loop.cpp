@@ -4,13 +4,15 @@
 
 #include <system_error>
 
+#include "record/design_record.h"
+#include "slicer/design_folder.h"
 #include "slicer/run_slicer.h"
 #include "verify/slicer_fit.h"
 #include "verify/verify.h"
 
 namespace rolypoly::cli {
 
-Result<SlicerLoopResult> fit_design_to_slicer(design::Design& d, const report::DesignInputs& inputs,
+Result<SlicerLoopResult> fit_design_to_slicer(design::Design& d, const record::DesignInputs& inputs,
                                               const mesh::ValidationReport& validation,
                                               const std::filesystem::path& folder,
                                               const SlicerLoopOptions& options,
@@ -32,12 +34,12 @@ Result<SlicerLoopResult> fit_design_to_slicer(design::Design& d, const report::D
   for (int round = 1; round <= options.max_rounds; ++round) {
     std::error_code ec;
     std::filesystem::remove_all(folder / "regions", ec);  // level names change between rounds
-    if (Status w = report::write_design_folder(d, inputs, validation, folder); !w) return w.error();
+    if (Status w = slicer::write_design_folder(d, inputs, validation, folder); !w) return w.error();
     terminal.info(fmt::format("slicer round {}: slicing with {} ...", round, options.slicer));
     Result<slicer::SliceOutcome> sliced = slicer::slice_design_folder(request);
     if (!sliced) return sliced.error();
     result.gcode = sliced->gcode;
-    Result<verify::DesignRecord> record = verify::load_design_record(folder / "design.json");
+    Result<record::DesignRecord> record = record::read_design_record(folder / "design.json");
     if (!record) return record.error();
     Result<verify::VerifyReport> as_sliced = verify::verify_print(sliced->gcode, *record, read);
     if (!as_sliced) return as_sliced.error();
@@ -80,7 +82,7 @@ Result<SlicerLoopResult> fit_design_to_slicer(design::Design& d, const report::D
       first.mass_g, last.mass_g, result.gcode.filename().string()));
   // The design record and the report carry the fit (its notes); the densities are those
   // the last G-code was sliced with.
-  if (Status w = report::write_design_folder(d, inputs, validation, folder); !w) return w.error();
+  if (Status w = slicer::write_design_folder(d, inputs, validation, folder); !w) return w.error();
   return result;
 }
 

@@ -11,7 +11,7 @@
 #include "cli/terminal.h"
 #include "design/design_toy.h"
 #include "mesh/validate.h"
-#include "report/design_record.h"
+#include "record/make_record.h"
 
 namespace rolypoly::cli {
 
@@ -39,7 +39,7 @@ struct SlicerLoopResult {
 // Writes the folder, slices it, and refits until converged or out of rounds; `d` ends as
 // the last refitted design, and the folder holds it with the last round's G-code.
 // Errors: those of writing, slicing (kExternalTool...), measuring and refitting.
-Result<SlicerLoopResult> fit_design_to_slicer(design::Design& d, const report::DesignInputs& inputs,
+Result<SlicerLoopResult> fit_design_to_slicer(design::Design& d, const record::DesignInputs& inputs,
                                               const mesh::ValidationReport& validation,
                                               const std::filesystem::path& folder,
                                               const SlicerLoopOptions& options, Terminal& terminal);

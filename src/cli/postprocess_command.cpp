@@ -18,6 +18,7 @@
 #include "postprocess/design_lookup.h"
 #include "postprocess/postprocess.h"
 #include "postprocess/weight_pause.h"
+#include "record/design_record.h"
 
 namespace rolypoly::cli {
 namespace {
@@ -76,7 +77,7 @@ void run(const PostprocessArgs& args, CommandContext& context) {
     context.exit_code = kExitInput;
     return;
   }
-  auto design = verify::load_design_record(*design_path);
+  auto design = record::read_design_record(*design_path);
   if (!design) {
     terminal.error(design.error(), "give the design.json written by rolypoly design");
     context.exit_code = kExitInput;

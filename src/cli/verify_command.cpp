@@ -14,6 +14,7 @@
 #include "cli/commands.h"
 #include "cli/exit_codes.h"
 #include "cli/terminal.h"
+#include "record/design_record.h"
 #include "verify/verify.h"
 
 namespace rolypoly::cli {
@@ -72,7 +73,7 @@ void print_part(const char* name, const verify::PartMeasure& part, double design
 void run(const VerifyArgs& args, CommandContext& context) {
   Terminal terminal(detect_terminal(args.quiet));
   const std::filesystem::path dpath = design_file(args);
-  auto design = verify::load_design_record(dpath);
+  auto design = record::read_design_record(dpath);
   if (!design) {
     terminal.error(design.error(), "give --design DIR/design.json as written by rolypoly design");
     context.exit_code = kExitInput;
@@ -95,7 +96,9 @@ void run(const VerifyArgs& args, CommandContext& context) {
   for (const std::string& w : report->extrusion.warnings) terminal.warning(w);
   const verify::VerifyReport& r = *report;
   const design::ToyCheck& c = r.check;
-  const double designed_total = design->upper_mass_g + design->base_mass_g;
+  const design::ToyCheck& designed = design->result.check;
+  const record::PartMass base_plastic = record::base_plastic(*design);
+  const double designed_total = designed.upper.mass_g + designed.base.mass_g;
   if (args.json) {
     ordered_json j;
     j["gcode"] = args.gcode_path;
@@ -105,18 +108,18 @@ void run(const VerifyArgs& args, CommandContext& context) {
     j["registration"] = r.registration;
     j["frame"] = "toy: z up, floor z = 0, base vertex at the origin, mm";
     j["upper"] = mass_json(r.upper.mass);
-    j["upper"]["designed_mass_g"] = design->upper_mass_g;
-    j["upper"]["designed_center_of_mass_mm"] = vec_json(design->upper_com_mm);
+    j["upper"]["designed_mass_g"] = designed.upper.mass_g;
+    j["upper"]["designed_center_of_mass_mm"] = vec_json(designed.upper.center_of_mass_mm);
     j["base"] = mass_json(r.base.mass);
     // L's plastic: a weight in its pocket is not in the G-code.
-    j["base"]["designed_mass_g"] = design->base_plastic_mass_g;
-    j["base"]["designed_center_of_mass_mm"] = vec_json(design->base_plastic_com_mm);
+    j["base"]["designed_mass_g"] = base_plastic.mass_g;
+    j["base"]["designed_center_of_mass_mm"] = vec_json(base_plastic.center_of_mass_mm);
     j["toy"] = mass_json(c.whole);
     j["toy"]["designed_mass_g"] = designed_total;
-    j["toy"]["designed_center_of_mass_mm"] = vec_json(design->toy_com_mm);
-    j["excluded"] = {
-        {"volume_mm3", r.extrusion.excluded_total.volume.zeroth},
-        {"mass_g", r.extrusion.excluded_total.volume.zeroth * design->density_g_cm3 / 1000.0}};
+    j["toy"]["designed_center_of_mass_mm"] = vec_json(designed.whole.center_of_mass_mm);
+    j["excluded"] = {{"volume_mm3", r.extrusion.excluded_total.volume.zeroth},
+                     {"mass_g", r.extrusion.excluded_total.volume.zeroth *
+                                    design->settings.material.density_g_cm3 / 1000.0}};
     ordered_json classes = ordered_json::object();
     for (std::size_t k = 0; k < gcode::kFeatureClassCount; ++k) {
       const auto cls = static_cast<gcode::FeatureClass>(k);
@@ -148,17 +151,19 @@ void run(const VerifyArgs& args, CommandContext& context) {
     fmt::print("  slicer {}, filament {:.2f} mm; registered by {}\n",
                r.extrusion.slicer.empty() ? "unknown" : r.extrusion.slicer,
                r.extrusion.filament_diameter_mm, r.registration);
-    print_part("U", r.upper, design->upper_mass_g, design->upper_com_mm);
-    print_part("L", r.base, design->base_plastic_mass_g, design->base_plastic_com_mm);
+    print_part("U", r.upper, designed.upper.mass_g, designed.upper.center_of_mass_mm);
+    print_part("L", r.base, base_plastic.mass_g, base_plastic.center_of_mass_mm);
     fmt::print(
         "  toy   {:>8.3f} g (designed {:.3f} g, {:+.1f} %), centre of mass ({:.2f}, {:.2f}, "
         "{:.2f}) mm (designed ({:.2f}, {:.2f}, {:.2f}))\n",
         c.whole.mass_g, designed_total, 100.0 * (c.whole.mass_g / designed_total - 1.0),
         c.whole.center_of_mass_mm.x(), c.whole.center_of_mass_mm.y(), c.whole.center_of_mass_mm.z(),
-        design->toy_com_mm.x(), design->toy_com_mm.y(), design->toy_com_mm.z());
+        designed.whole.center_of_mass_mm.x(), designed.whole.center_of_mass_mm.y(),
+        designed.whole.center_of_mass_mm.z());
     fmt::print("  excluded (skirt, brim, support, purge, start code) {:.1f} mm³, {:.3f} g\n",
                r.extrusion.excluded_total.volume.zeroth,
-               r.extrusion.excluded_total.volume.zeroth * design->density_g_cm3 / 1000.0);
+               r.extrusion.excluded_total.volume.zeroth * design->settings.material.density_g_cm3 /
+                   1000.0);
     fmt::print("  sparse infill per design region (the shell is not predicted per region):\n");
     for (const verify::RegionCheck& rc : r.regions)
       fmt::print("    {:>5.1f} %  predicted {:>9.1f} mm³  deposited {:>9.1f} mm³  ratio {:.3f}\n",

@@ -1,7 +1,8 @@
 #pragma once
 // Failures a user causes (bad file, open mesh, infeasible balance, printer timeout) are
 // values: a Result<T> holds either a T or an Error with a code, a message and a place.
-// Programming errors are asserts, not Results.
+// Programming errors are asserts, not Results. Header-only (the rolypoly_base target), so
+// that printer/ shares it without depending on the rest of the library.
 
 #include <cassert>
 #include <string>
@@ -26,7 +27,37 @@ enum class ErrorCode {
   kExternalTool,     // a program we ran (a slicer) failed
 };
 
-const char* to_string(ErrorCode code);
+inline const char* to_string(ErrorCode code) {
+  switch (code) {
+    case ErrorCode::kInvalidArgument:
+      return "invalid argument";
+    case ErrorCode::kIo:
+      return "i/o error";
+    case ErrorCode::kParse:
+      return "parse error";
+    case ErrorCode::kLimit:
+      return "limit exceeded";
+    case ErrorCode::kUnsupported:
+      return "unsupported";
+    case ErrorCode::kInvalidMesh:
+      return "invalid mesh";
+    case ErrorCode::kInfeasible:
+      return "infeasible";
+    case ErrorCode::kNotSelfRighting:
+      return "not self-righting";
+    case ErrorCode::kDevice:
+      return "device error";
+    case ErrorCode::kProtocol:
+      return "protocol error";
+    case ErrorCode::kTimeout:
+      return "timeout";
+    case ErrorCode::kCancelled:
+      return "cancelled";
+    case ErrorCode::kExternalTool:
+      return "external tool failed";
+  }
+  return "error";
+}
 
 struct Error {
   ErrorCode code = ErrorCode::kInvalidArgument;
@@ -34,7 +65,7 @@ struct Error {
   std::string where;    // "file.stl", "file.stl:12", "file.stl: byte 84", "triangle 17"
 
   // "where: message", or just the message when there is no place.
-  std::string describe() const;
+  std::string describe() const { return where.empty() ? message : where + ": " + message; }
 };
 
 inline Error make_error(ErrorCode code, std::string message, std::string where = {}) {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "mass/surface_distance.h"
+#include "surface_distance.h"
 
 namespace rolypoly::mass {
 namespace {

@@ -1,5 +1,5 @@
 // The only translation unit with CGAL's AABB tree templates (builds run on 2 cores).
-#include "mass/surface_distance.h"
+#include "surface_distance.h"
 
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>

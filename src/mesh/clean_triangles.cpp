@@ -1,6 +1,6 @@
-#include "mesh/clean_triangles.h"
+#include "clean_triangles.h"
 
-#include "mesh/hash_mix.h"
+#include "hash_mix.h"
 
 #include <algorithm>
 

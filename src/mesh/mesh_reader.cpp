@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "mesh/file_bytes.h"
+#include "core/file_bytes.h"
 #include "mesh/read_detail.h"
 #include "threemf/threemf_reader.h"
 

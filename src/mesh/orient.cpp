@@ -1,4 +1,4 @@
-#include "mesh/orient.h"
+#include "orient.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>

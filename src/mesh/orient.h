@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "core/vec.h"
-#include "mesh/topology.h"
+#include "topology.h"
 #include "mesh/triangle_mesh.h"
 
 namespace rolypoly::mesh {

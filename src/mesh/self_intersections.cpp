@@ -1,6 +1,6 @@
 #include "mesh/self_intersections.h"
 
-#include "mesh/hash_mix.h"
+#include "hash_mix.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/box_intersection_d.h>

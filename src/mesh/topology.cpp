@@ -1,4 +1,4 @@
-#include "mesh/topology.h"
+#include "topology.h"
 
 #include <algorithm>
 #include <numeric>

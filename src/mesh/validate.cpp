@@ -7,11 +7,11 @@
 #include <cstdint>
 #include <numeric>
 
-#include "mesh/clean_triangles.h"
-#include "mesh/orient.h"
+#include "clean_triangles.h"
+#include "orient.h"
 #include "mesh/self_intersections.h"
-#include "mesh/topology.h"
-#include "mesh/weld.h"
+#include "topology.h"
+#include "weld.h"
 
 namespace rolypoly::mesh {
 namespace {

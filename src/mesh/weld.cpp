@@ -1,6 +1,6 @@
-#include "mesh/weld.h"
+#include "weld.h"
 
-#include "mesh/hash_mix.h"
+#include "hash_mix.h"
 
 #include <algorithm>
 #include <bit>

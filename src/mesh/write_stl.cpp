@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "mesh/file_bytes.h"
+#include "core/atomic_file.h"
 
 namespace rolypoly::mesh {
 namespace {

@@ -8,11 +8,11 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/atomic_file.h"
 #include "gcode/line_reader.h"
 #include "postprocess/e_word.h"
-#include "postprocess/sparse_moves.h"
-#include "postprocess/upper_cells.h"
-#include "report/atomic_file.h"
+#include "sparse_moves.h"
+#include "upper_cells.h"
 
 namespace rolypoly::postprocess {
 namespace {
@@ -61,7 +61,7 @@ double e_value(std::string_view line, const NumberSpan& span) {
 // sparse moves are scaled; with absolute E every later E word is shifted by what the
 // scaled moves added (G92 E resets that), since the firmware's E position moved with them.
 Status write_corrected(const std::filesystem::path& gcode, const UpperCells& cells, double area_mm2,
-                       const std::vector<double>& scale, report::AtomicFile& out, BodyHash& hash,
+                       const std::vector<double>& scale, AtomicFile& out, BodyHash& hash,
                        const ProgressFn& progress) {
   BlockTracker tracker;
   double offset = 0.0;  // E word units
@@ -104,7 +104,7 @@ Status write_corrected(const std::filesystem::path& gcode, const UpperCells& cel
 // Copies `source` into `out` with `block` placed after the leading comments and any old
 // block dropped.
 Status write_with_block(const std::filesystem::path& source, const std::string& block,
-                        report::AtomicFile& out) {
+                        AtomicFile& out) {
   BlockTracker tracker;
   bool placed = false;
   Status s =
@@ -127,21 +127,21 @@ std::string vec_text(const Vec3& v) {
   return fmt::format("({:.2f}, {:.2f}, {:.2f}) mm", v.x(), v.y(), v.z());
 }
 
-ReportEntries report_entries(const verify::VerifyReport& r, const verify::DesignRecord& design,
+ReportEntries report_entries(const verify::VerifyReport& r, const record::DesignRecord& design,
                              const PostprocessOptions& options, const std::string& correction,
                              bool rights_itself) {
   const design::ToyCheck& c = r.check;
-  const double designed = design.upper_mass_g + design.base_mass_g;
+  const double designed = design.result.check.upper.mass_g + design.result.check.base.mass_g;
   return {
       {"verdict", rights_itself ? "rights itself" : "would NOT right itself"},
       {"design", options.design_label},
       {"slicer", r.extrusion.slicer.empty() ? "unknown" : r.extrusion.slicer},
       {"mass", fmt::format("{:.2f} g (designed {:.2f} g)", c.whole.mass_g, designed)},
       {"centre_of_mass", fmt::format("{} (designed {})", vec_text(c.whole.center_of_mass_mm),
-                                     vec_text(design.toy_com_mm))},
+                                     vec_text(design.result.check.whole.center_of_mass_mm))},
       {"off_axis", fmt::format("{:.3f} mm", c.off_axis_mm)},
       {"margin", fmt::format("{:.2f} mm (2a·c_M = {:.3f}, design limit {:.3f})", c.margin_mm,
-                             c.margin_ratio, design.margin_limit)},
+                             c.margin_ratio, design.settings.margin_limit)},
       {"lean", fmt::format("{:.2f} degrees", c.lean_deg)},
       {"amplitude", fmt::format("{:.2f} degrees", c.amplitude_deg)},
       {"correction", correction},
@@ -163,7 +163,7 @@ Error write_failure(Error e) {
 }  // namespace
 
 Result<PostprocessResult> postprocess_gcode(const std::filesystem::path& gcode,
-                                            const verify::DesignRecord& design,
+                                            const record::DesignRecord& design,
                                             const PostprocessOptions& options,
                                             const ProgressFn& progress) {
   PostprocessResult result;
@@ -191,9 +191,10 @@ Result<PostprocessResult> postprocess_gcode(const std::filesystem::path& gcode,
   if (!before) return before.error();
   result.before = std::move(*before);
   const verify::VerifyReport& b = *result.before;
-  const double a = design.base.a_per_mm;
-  result.height_limit_mm = std::min(design.toy_com_mm.z() + options.height_allowance_mm,
-                                    design.margin_limit / (2.0 * a));
+  const double a = design.base.shape.a_per_mm;
+  result.height_limit_mm =
+      std::min(design.result.check.whole.center_of_mass_mm.z() + options.height_allowance_mm,
+               design.settings.margin_limit / (2.0 * a));
   const double z = b.check.whole.center_of_mass_mm.z();
   const bool needs = b.check.off_axis_mm > options.off_axis_trigger_mm ||
                      z > result.height_limit_mm || !b.check.rights_itself();
@@ -201,7 +202,7 @@ Result<PostprocessResult> postprocess_gcode(const std::filesystem::path& gcode,
   const UpperCells cells(design, b.upper_to_plate, b.base_to_plate);
   const double area = filament_area_mm2(b);
   std::string correction = "none needed";
-  std::optional<report::AtomicFile> corrected;
+  std::optional<AtomicFile> corrected;
   BodyHash corrected_hash;  // of the corrected file, hashed as it is written
   if (needs && !options.correct) correction = "needed but not allowed (--no-correct)";
   if (needs && options.correct) {
@@ -210,8 +211,8 @@ Result<PostprocessResult> postprocess_gcode(const std::filesystem::path& gcode,
     CorrectionGoal goal;
     goal.max_change = options.max_change;
     goal.max_height_mm = result.height_limit_mm;
-    auto plan =
-        plan_correction(toy_moments_g(b.check), *deposits, design.density_g_cm3 / 1000.0, goal);
+    auto plan = plan_correction(toy_moments_g(b.check), *deposits,
+                                design.settings.material.density_g_cm3 / 1000.0, goal);
     if (!plan) return plan.error();
     result.plan = std::move(*plan);
     const CorrectionPlan& p = *result.plan;
@@ -227,7 +228,7 @@ Result<PostprocessResult> postprocess_gcode(const std::filesystem::path& gcode,
           p.cells_changed, lo, hi, p.material_change_g, b.check.off_axis_mm, z,
           result.height_limit_mm);
       if (!options.check_only) {
-        auto temp = report::AtomicFile::create(gcode);
+        auto temp = AtomicFile::create(gcode);
         if (!temp) return write_failure(temp.error());
         corrected.emplace(std::move(*temp));
         Status w =
@@ -253,7 +254,7 @@ Result<PostprocessResult> postprocess_gcode(const std::filesystem::path& gcode,
         "the print profile the design assumed (perimeters, top/bottom layers, infill pattern)",
         c.whole.center_of_mass_mm.z(), -c.margin_mm, c.righting_height_mm,
         options.correct ? ", even with the sparse infill corrected by up to ±15 %" : "",
-        std::max(0.5, design.margin_limit - 0.1));
+        std::max(0.5, design.settings.margin_limit - 0.1));
   } else if (c.off_axis_mm > options.max_off_axis_mm) {
     result.problem = fmt::format(
         "the printed centre of mass is {:.3f} mm off the axis (more than {:.2f} mm, a rest lean of "
@@ -279,7 +280,7 @@ Result<PostprocessResult> postprocess_gcode(const std::filesystem::path& gcode,
   const std::filesystem::path source = corrected ? corrected->temp_path() : gcode;
   result.entries.emplace_back("body_hash",
                               BodyHash::text(corrected ? corrected_hash.value() : scan->body_hash));
-  auto final_file = report::AtomicFile::create(gcode);
+  auto final_file = AtomicFile::create(gcode);
   if (!final_file) return write_failure(final_file.error());
   if (Status w =
           write_with_block(source, format_block(result.entries, options.version), *final_file);

@@ -63,7 +63,7 @@ inline constexpr std::string_view kWriteFailure = "cannot write the G-code: ";
 // Errors (the file is then unchanged): kIo/kParse/kLimit reading the G-code, kInvalidArgument
 // when it cannot be registered to the design, kIo when it cannot be written (read-only).
 Result<PostprocessResult> postprocess_gcode(const std::filesystem::path& gcode,
-                                            const verify::DesignRecord& design,
+                                            const record::DesignRecord& design,
                                             const PostprocessOptions& options,
                                             const ProgressFn& progress = {});
 

@@ -42,17 +42,11 @@ BlockTracker::Kind BlockTracker::classify(std::string_view line) {
 }
 
 void BodyHash::add_line(std::string_view line) {
-  std::uint64_t h = h_;
-  for (const char c : line) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 1099511628211ull;
-  }
-  h ^= static_cast<unsigned char>('\n');
-  h *= 1099511628211ull;
-  h_ = h;
+  hash_.add(line);
+  hash_.add("\n");
 }
 
-std::string BodyHash::text(std::uint64_t h) { return fmt::format("fnv1a64:{:016x}", h); }
+std::string BodyHash::text(std::uint64_t h) { return Fnv1a64::text(h); }
 
 Result<BlockScan> scan_block(const std::filesystem::path& path) {
   BlockTracker tracker;

@@ -21,6 +21,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/fnv1a.h"
 #include "core/result.h"
 
 namespace rolypoly::postprocess {
@@ -50,11 +51,11 @@ class BlockTracker {
 class BodyHash {
  public:
   void add_line(std::string_view line);
-  std::uint64_t value() const { return h_; }
+  std::uint64_t value() const { return hash_.value(); }
   static std::string text(std::uint64_t h);  // "fnv1a64:<16 hex>"
 
  private:
-  std::uint64_t h_ = 14695981039346656037ull;
+  Fnv1a64 hash_;
 };
 
 struct BlockScan {

@@ -1,4 +1,4 @@
-#include "postprocess/sparse_moves.h"
+#include "sparse_moves.h"
 
 #include <fmt/format.h>
 

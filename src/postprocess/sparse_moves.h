@@ -19,7 +19,7 @@
 #include "core/progress.h"
 #include "core/result.h"
 #include "core/vec.h"
-#include "postprocess/upper_cells.h"
+#include "upper_cells.h"
 
 namespace rolypoly::postprocess {
 

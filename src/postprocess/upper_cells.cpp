@@ -1,15 +1,15 @@
-#include "postprocess/upper_cells.h"
+#include "upper_cells.h"
 
 #include <cmath>
 
 namespace rolypoly::postprocess {
 
-UpperCells::UpperCells(const verify::DesignRecord& design, const verify::RigidMap& upper_to_plate,
-                       const verify::RigidMap& base_to_plate)
+UpperCells::UpperCells(const record::DesignRecord& design, const RigidTransform& upper_to_plate,
+                       const RigidTransform& base_to_plate)
     : design_(&design), upper_(upper_to_plate) {
-  const std::size_t cells = static_cast<std::size_t>(design.nx) * design.ny * design.nz;
+  const std::size_t cells = design.grid.size();
   correctable_.assign(cells, 0);
-  for (const verify::DesignRegion& region : design.regions) {
+  for (const record::RegionRecord& region : design.regions) {
     if (region.nominal_percent >= 99.95) continue;
     for (int c : region.cells) correctable_[static_cast<std::size_t>(c)] = 1;
   }

@@ -13,8 +13,8 @@ namespace rolypoly::postprocess {
 class UpperCells {
  public:
   // `upper_to_plate` and `base_to_plate` are the registration (verify::VerifyReport).
-  UpperCells(const verify::DesignRecord& design, const verify::RigidMap& upper_to_plate,
-             const verify::RigidMap& base_to_plate);
+  UpperCells(const record::DesignRecord& design, const RigidTransform& upper_to_plate,
+             const RigidTransform& base_to_plate);
 
   // The grid index of the correctable cell holding a plate point, or -1 (outside U's
   // sparse regions, or inside L's footprint).
@@ -23,8 +23,8 @@ class UpperCells {
   int cell_count() const { return static_cast<int>(correctable_.size()); }
 
  private:
-  const verify::DesignRecord* design_;
-  verify::RigidMap upper_;
+  const record::DesignRecord* design_;
+  RigidTransform upper_;
   verify::PlateBox base_box_;
   std::vector<char> correctable_;
 };

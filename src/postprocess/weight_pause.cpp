@@ -6,38 +6,37 @@
 #include <cassert>
 #include <system_error>
 
+#include "core/atomic_file.h"
 #include "gcode/line_reader.h"
-#include "report/atomic_file.h"
 
 namespace rolypoly::postprocess {
 
-gcode::PauseSpec weight_pause_spec(const verify::DesignRecord& design) {
-  assert(design.pocket && "weight_pause_spec without a pocket");
-  const design::WeightPocket& p = *design.pocket;
+gcode::PauseSpec weight_pause_spec(const record::DesignRecord& design) {
+  assert(design.weight_pocket && "weight_pause_spec without a pocket");
+  const design::WeightPocket& p = *design.weight_pocket;
   gcode::PauseSpec spec;
-  spec.closing_z_mm = p.closing_plate_z_mm(design.base);
-  if (design.has_plate)
-    spec.closing_z_mm = (design.base_to_plate.rotation * Vec3(0, 0, p.bottom_z_mm) +
-                         design.base_to_plate.translation_mm)
-                            .z();
-  spec.command = design.pause_gcode.empty() ? "M601" : design.pause_gcode;
+  spec.closing_z_mm = p.closing_plate_z_mm(design.base.shape);
+  if (design.plate)
+    spec.closing_z_mm = design.plate->base.toy_to_plate.apply(Vec3(0, 0, p.bottom_z_mm)).z();
+  spec.command =
+      design.settings.printer.pause_gcode.empty() ? "M601" : design.settings.printer.pause_gcode;
   spec.what = fmt::format("{}, {:.2f} g", p.weight.name, p.weight.mass_g());
   return spec;
 }
 
 Result<PostprocessResult> postprocess_with_weight_pause(const std::filesystem::path& gcode,
-                                                        const verify::DesignRecord& design,
+                                                        const record::DesignRecord& design,
                                                         bool check_only,
                                                         const PostprocessRun& run) {
   // Without a pocket, or only reporting, or when the file may not be edited: postprocess as is
   // (it reports the read-only file itself).
-  if (!design.pocket || check_only || ::access(gcode.c_str(), W_OK) != 0) return run(gcode);
+  if (!design.weight_pocket || check_only || ::access(gcode.c_str(), W_OK) != 0) return run(gcode);
 
   const std::filesystem::path copy =
       gcode.parent_path() / ("." + gcode.filename().string() + ".rolypoly-pause");
   gcode::PauseInserter inserter(weight_pause_spec(design));
   {
-    Result<report::AtomicFile> out = report::AtomicFile::create(copy);
+    Result<AtomicFile> out = AtomicFile::create(copy);
     if (!out) return out.error();
     const gcode::EmitFn emit = [&](std::string_view line) -> Status {
       if (Status w = out->write(line); !w) return w;
@@ -76,7 +75,7 @@ Result<PostprocessResult> postprocess_with_weight_pause(const std::filesystem::p
       result->notes.push_back(fmt::format(
           "{} inserted before the layer at z {:.2f} mm: put the weight ({}) in "
           "the base's cavity when the printer pauses there",
-          weight_pause_spec(design).command, pr.layer_z_mm, design.pocket->weight.name));
+          weight_pause_spec(design).command, pr.layer_z_mm, design.weight_pocket->weight.name));
     return result;
   }
   std::filesystem::remove(copy, ec);

@@ -19,7 +19,7 @@ namespace rolypoly::postprocess {
 
 // The pause for the design's pocket: its roof's plate z (through the plate map when the
 // record has one), the printer's pause command. Precondition: design.pocket.
-gcode::PauseSpec weight_pause_spec(const verify::DesignRecord& design);
+gcode::PauseSpec weight_pause_spec(const record::DesignRecord& design);
 
 using PostprocessRun = std::function<Result<PostprocessResult>(const std::filesystem::path& gcode)>;
 
@@ -27,7 +27,7 @@ using PostprocessRun = std::function<Result<PostprocessResult>(const std::filesy
 // is). Errors: those of `run` (their place named as `gcode`), and of the pause insertion
 // (no layer above the roof: the file is then unchanged).
 Result<PostprocessResult> postprocess_with_weight_pause(const std::filesystem::path& gcode,
-                                                        const verify::DesignRecord& design,
+                                                        const record::DesignRecord& design,
                                                         bool check_only, const PostprocessRun& run);
 
 }  // namespace rolypoly::postprocess

@@ -8,8 +8,8 @@
 #include <optional>
 #include <system_error>
 
-#include "report/assets/view3d_js.h"
-#include "report/atomic_file.h"
+#include "assets/view3d_js.h"
+#include "core/atomic_file.h"
 
 namespace rolypoly::report {
 namespace {

@@ -6,7 +6,7 @@
 #include <iterator>
 
 #include "slicer/slicer_settings.h"
-#include "slicer/xml_text.h"
+#include "xml_text.h"
 #include "threemf/zip_archive.h"
 
 namespace rolypoly::slicer {

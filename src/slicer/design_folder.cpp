@@ -2,65 +2,53 @@
 
 #include <fmt/core.h>
 
-#include "mesh/file_bytes.h"
+#include <nlohmann/json.hpp>
+
+#include "core/atomic_file.h"
 #include "mesh/mesh_reader.h"
+#include "mesh/write_stl.h"
+#include "slicer/cura_project.h"
+#include "slicer/prusa_project.h"
 
 namespace rolypoly::slicer {
 namespace {
 
 using nlohmann::json;
 
-json vec_json(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+std::string file_of_level(int level, const std::vector<std::string>& region_files) {
+  return level >= 0 && static_cast<std::size_t>(level) < region_files.size() ? region_files[level]
+                                                                             : std::string();
+}
+
+record::PlateObjectRecord object_record(const PlateObject& o,
+                                        const std::vector<std::string>& region_files) {
+  record::PlateObjectRecord r{
+      o.name, o.fill_percent, file_of_level(o.level, region_files), o.toy_to_plate, {}};
+  for (const Modifier& m : o.modifiers)
+    r.modifiers.push_back(
+        {m.name, m.nominal_percent, file_of_level(static_cast<int>(m.level), region_files)});
+  return r;
+}
+
+std::vector<RegionLevel> region_levels(const design::Design& d) {
+  std::vector<RegionLevel> levels;
+  for (const design::InfillLevel& level : d.levels)
+    levels.push_back(
+        {level.nominal_percent, level.fraction, level.infill_volume_mm3, level.region});
+  return levels;
+}
 
 }  // namespace
 
-json transform_json(const RigidTransform& t) {
-  json rows = json::array();
-  for (int i = 0; i < 3; ++i)
-    rows.push_back(json::array({t.rotation(i, 0), t.rotation(i, 1), t.rotation(i, 2)}));
-  return {{"rotation", rows}, {"translation_mm", vec_json(t.translation)}};
-}
-
-Result<RigidTransform> transform_from_json(const json& j) {
-  RigidTransform t;
-  try {
-    for (int i = 0; i < 3; ++i) {
-      for (int k = 0; k < 3; ++k) t.rotation(i, k) = j.at("rotation").at(i).at(k).get<double>();
-      t.translation[i] = j.at("translation_mm").at(i).get<double>();
-    }
-  } catch (const json::exception& e) {
-    return make_error(ErrorCode::kParse, std::string("bad toy_to_plate transform: ") + e.what());
-  }
-  if (!((t.rotation.transpose() * t.rotation - Mat3::Identity()).cwiseAbs().maxCoeff() < 1e-9) ||
-      !(std::abs(t.rotation.determinant() - 1.0) < 1e-9))
-    return make_error(ErrorCode::kParse, "toy_to_plate rotation is not a proper rotation");
-  return t;
-}
-
-json plate_json(const Plate& plate, const std::vector<std::string>& region_files) {
-  json objects = json::array();
+record::PlateRecord plate_record(const Plate& plate, const std::vector<std::string>& region_files) {
+  record::PlateRecord r;
+  r.bed_x_mm = plate.printer.bed_x_mm;
+  r.bed_y_mm = plate.printer.bed_y_mm;
   for (const PlateObject& o : plate.objects) {
-    json modifiers = json::array();
-    for (const Modifier& m : o.modifiers)
-      modifiers.push_back(
-          {{"name", m.name},
-           {"fill_density_percent", m.nominal_percent},
-           {"region_file",
-            m.level < region_files.size() ? json(region_files[m.level]) : json(nullptr)}});
-    objects.push_back(
-        {{"name", o.name},
-         {"fill_density_percent", o.fill_percent},
-         {"region_file", o.level >= 0 && static_cast<std::size_t>(o.level) < region_files.size()
-                             ? json(region_files[o.level])
-                             : json(nullptr)},
-         {"toy_to_plate", transform_json(o.toy_to_plate)},
-         {"modifiers", modifiers}});
+    if (o.name == "upper") r.upper = object_record(o, region_files);
+    if (o.name == "base") r.base = object_record(o, region_files);
   }
-  return {{"frame",
-           "plate: the bed's corner at the origin, z up, mm; the G-code frame of rolypoly slice"},
-          {"bed_mm", json::array({plate.printer.bed_x_mm, plate.printer.bed_y_mm})},
-          {"files", {{"prusa_slicer", "toy.3mf"}, {"cura", "toy.cura.3mf"}}},
-          {"objects", objects}};
+  return r;
 }
 
 json regions_json(const Plate& plate, const std::vector<RegionLevel>& levels,
@@ -93,94 +81,92 @@ json regions_json(const Plate& plate, const std::vector<RegionLevel>& levels,
           {"regions", regions}};
 }
 
+std::vector<std::pair<std::string, mesh::TriangleMesh>> print_plate(
+    const design::Design& d, const print_model::PrinterProfile& printer) {
+  const Placement p = place_on_bed(d.upper_toy, d.base_toy, d.base.height_mm(), printer);
+  return {{"upper", transformed(d.upper_toy, p.upper)}, {"base", transformed(d.base_toy, p.base)}};
+}
+
+Status write_design_folder(const design::Design& d, const record::DesignInputs& in,
+                           const mesh::ValidationReport& v, const std::filesystem::path& folder) {
+  const record::DesignFiles files;
+  std::error_code ec;
+  std::filesystem::create_directories(folder / files.region_folder, ec);
+  if (ec)
+    return make_error(ErrorCode::kIo, "cannot create the output folder: " + ec.message(),
+                      folder.string());
+  if (Status s = mesh::write_stl(d.upper_toy, folder / files.upper_stl,
+                                 "rolypoly upper part U, toy frame, mm");
+      !s)
+    return s;
+  if (Status s =
+          mesh::write_stl(d.base_toy, folder / files.base_stl, "rolypoly base L, toy frame, mm");
+      !s)
+    return s;
+  std::vector<std::string> region_files;
+  for (const design::InfillLevel& level : d.levels) {
+    const std::string header =
+        fmt::format("rolypoly infill region {:.1f} %, toy frame, mm", level.nominal_percent);
+    region_files.push_back(files.region_stl(level));
+    if (Status s = mesh::write_stl(level.region, folder / files.region_stl(level), header); !s)
+      return s;
+  }
+  const design::DesignSettings& s = in.settings;
+  const std::vector<RegionLevel> levels = region_levels(d);
+  const Placement placement = place_on_bed(d.upper_toy, d.base_toy, d.base.height_mm(), s.printer);
+  Plate plate = make_plate(d.upper_toy, d.base_toy, levels, placement, s.print, s.printer);
+  plate.objects[0].material = s.upper_material();
+  plate.objects[1].material = s.lower_material();
+  // Each slicer gets its own flavour: neither reads the other's settings.
+  Result<std::string> prusa = prusa_project_bytes(plate);
+  if (!prusa) return prusa.error();
+  if (Status w = write_file_atomically(folder / files.plate_3mf, *prusa); !w) return w;
+  Result<std::string> cura = cura_project_bytes(plate);
+  if (!cura) return cura.error();
+  if (Status w = write_file_atomically(folder / files.cura_3mf, *cura); !w) return w;
+  if (Status w = write_file_atomically(folder / files.region_folder / "regions.json",
+                                       regions_json(plate, levels, region_files).dump(2) + "\n");
+      !w)
+    return w;
+  record::DesignRecord record = record::make_design_record(d, in, v, files);
+  record.plate = plate_record(plate, region_files);
+  record.plate->prusa_slicer_file = files.plate_3mf;
+  record.plate->cura_file = files.cura_3mf;
+  return record::write_design_record(record, folder / files.design_json);
+}
+
 Result<Plate> read_design_plate(const std::filesystem::path& folder) {
   const std::filesystem::path json_path = folder / "design.json";
-  Result<std::string> text = mesh::read_file_bytes(json_path, std::uint64_t{1} << 28);
-  if (!text) return text.error();
-  json d = json::parse(*text, nullptr, false);
-  if (d.is_discarded())
-    return make_error(ErrorCode::kParse, "design.json is not valid JSON", json_path.string());
-  try {
-    print_model::PrintProfile print;
-    const json& p = d.at("settings").at("print");
-    print.id = p.value("id", "");
-    print.nozzle_mm = p.at("nozzle_mm").get<double>();
-    print.line_width_mm = p.at("line_width_mm").get<double>();
-    print.layer_height_mm = p.at("layer_height_mm").get<double>();
-    print.perimeters = p.at("perimeters").get<int>();
-    print.top_layers = p.at("top_layers").get<int>();
-    print.bottom_layers = p.at("bottom_layers").get<int>();
-    print.infill_pattern = p.at("infill_pattern").get<std::string>();
-    print_model::PrinterProfile printer;
-    const json& q = d.at("settings").at("printer");
-    printer.id = q.value("id", "");
-    printer.name = q.value("name", "");
-    printer.bed_x_mm = q.at("bed_x_mm").get<double>();
-    printer.bed_y_mm = q.at("bed_y_mm").get<double>();
-    printer.max_height_mm = q.at("max_height_mm").get<double>();
-    printer.nozzle_mm = print.nozzle_mm;
-    if (!d.contains("plate"))
-      return make_error(
-          ErrorCode::kParse,
-          "design.json has no \"plate\" entry: it was written by an older rolypoly; run "
-          "rolypoly design again",
-          json_path.string());
-    Placement placement;
-    bool have_upper = false, have_base = false;
-    for (const json& o : d.at("plate").at("objects")) {
-      Result<RigidTransform> t = transform_from_json(o.at("toy_to_plate"));
-      if (!t) return make_error(t.error().code, t.error().message, json_path.string());
-      const std::string name = o.at("name").get<std::string>();
-      if (name == "upper") placement.upper = *t, have_upper = true;
-      if (name == "base") placement.base = *t, have_base = true;
-    }
-    if (!have_upper || !have_base)
-      return make_error(ErrorCode::kParse, "design.json's plate lacks the upper or base object",
-                        json_path.string());
-    auto read = [&](const std::string& file) -> Result<mesh::TriangleMesh> {
-      return mesh::read_mesh(folder / file);
-    };
-    Result<mesh::TriangleMesh> upper = read(d.at("upper").at("file").get<std::string>());
-    if (!upper) return upper.error();
-    Result<mesh::TriangleMesh> base = read(d.at("base").at("file").get<std::string>());
-    if (!base) return base.error();
-    std::vector<RegionLevel> levels;
-    for (const json& r : d.at("regions")) {
-      RegionLevel level;
-      level.nominal_percent = r.at("nominal_infill_percent").get<double>();
-      level.fraction = r.at("volume_fraction").get<double>();
-      level.infill_volume_mm3 = r.at("infill_volume_mm3").get<double>();
-      Result<mesh::TriangleMesh> region = read(r.at("file").get<std::string>());
-      if (!region) return region.error();
-      level.region = std::move(*region);
-      levels.push_back(std::move(level));
-    }
-    Plate plate = make_plate(*upper, *base, levels, placement, print, printer);
-    // Each part's filament (docs/materials.md); design records before it name one material.
-    const json& settings = d.at("settings");
-    auto material = [&](const json& m) -> Result<print_model::Material> {
-      Result<print_model::Material> parsed =
-          print_model::parse_material(m.dump(), json_path.string());
-      if (parsed) parsed->id = m.value("id", "");
-      return parsed;
-    };
-    for (std::size_t i = 0; i < 2; ++i) {
-      const char* part = i == 0 ? "upper" : "base";
-      const json* m = nullptr;
-      if (settings.contains("materials") && settings.at("materials").contains(part))
-        m = &settings.at("materials").at(part);
-      else if (settings.contains("material"))
-        m = &settings.at("material");
-      if (!m) continue;
-      Result<print_model::Material> parsed = material(*m);
-      if (!parsed) return parsed.error();
-      plate.objects[i].material = *parsed;
-    }
-    return plate;
-  } catch (const json::exception& e) {
-    return make_error(ErrorCode::kParse, std::string("design.json lacks a field: ") + e.what(),
+  Result<record::DesignRecord> r = record::read_design_record(json_path);
+  if (!r) return r.error();
+  if (!r->plate)
+    return make_error(ErrorCode::kParse,
+                      "design.json has no \"plate\" entry (it was printed by rolypoly design "
+                      "--json, not written into a folder): run rolypoly design -o FOLDER",
                       json_path.string());
+  const record::SettingsRecord& s = r->settings;
+  print_model::PrinterProfile printer = s.printer;
+  printer.nozzle_mm = s.print.nozzle_mm;
+  const Placement placement{r->plate->upper.toy_to_plate, r->plate->base.toy_to_plate};
+  Result<mesh::TriangleMesh> upper = mesh::read_mesh(folder / r->upper.file);
+  if (!upper) return upper.error();
+  Result<mesh::TriangleMesh> base = mesh::read_mesh(folder / r->base.file);
+  if (!base) return base.error();
+  std::vector<RegionLevel> levels;
+  for (const record::RegionRecord& region : r->regions) {
+    RegionLevel level{region.nominal_percent, region.fraction, region.infill_volume_mm3, {}};
+    if (region.file.empty())
+      return make_error(ErrorCode::kParse, "a region of design.json names no file",
+                        json_path.string());
+    Result<mesh::TriangleMesh> mesh = mesh::read_mesh(folder / region.file);
+    if (!mesh) return mesh.error();
+    level.region = std::move(*mesh);
+    levels.push_back(std::move(level));
   }
+  Plate plate = make_plate(*upper, *base, levels, placement, s.print, printer);
+  plate.objects[0].material = s.material;
+  plate.objects[1].material = s.base_material;
+  return plate;
 }
 
 }  // namespace rolypoly::slicer

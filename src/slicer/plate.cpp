@@ -16,16 +16,16 @@ Placement place_on_bed(const mesh::TriangleMesh& upper_toy, const mesh::Triangle
                        double base_height_mm, const print_model::PrinterProfile& printer,
                        double gap_mm) {
   Placement p;
-  p.upper.translation = Vec3(0, 0, -base_height_mm);
+  p.upper.translation_mm = Vec3(0, 0, -base_height_mm);
   // A half turn about x keeps the orientation (a mirror would turn the mesh inside out).
   p.base.rotation = Eigen::Vector3d(1, -1, -1).asDiagonal();
-  p.base.translation = Vec3(0, 0, base_height_mm);
+  p.base.translation_mm = Vec3(0, 0, base_height_mm);
   const mesh::BoundingBox bu = mesh::bounding_box(transformed(upper_toy, p.upper));
   const mesh::BoundingBox bb = mesh::bounding_box(transformed(base_toy, p.base));
   const double total = bu.size().x() + gap_mm + bb.size().x();
   const double x0 = 0.5 * (printer.bed_x_mm - total), yc = 0.5 * printer.bed_y_mm;
-  p.upper.translation += Vec3(x0 - bu.min.x(), yc - 0.5 * (bu.min.y() + bu.max.y()), -bu.min.z());
-  p.base.translation += Vec3(x0 + bu.size().x() + gap_mm - bb.min.x(),
+  p.upper.translation_mm += Vec3(x0 - bu.min.x(), yc - 0.5 * (bu.min.y() + bu.max.y()), -bu.min.z());
+  p.base.translation_mm += Vec3(x0 + bu.size().x() + gap_mm - bb.min.x(),
                              yc - 0.5 * (bb.min.y() + bb.max.y()), -bb.min.z());
   return p;
 }

@@ -9,20 +9,12 @@
 #include <vector>
 
 #include "core/result.h"
+#include "core/rigid_transform.h"
 #include "core/vec.h"
 #include "mesh/triangle_mesh.h"
 #include "print_model/profiles.h"
 
 namespace rolypoly::slicer {
-
-// p_plate = rotation · p_toy + translation (rotation proper: determinant +1).
-struct RigidTransform {
-  Mat3 rotation = Mat3::Identity();
-  Vec3 translation = Vec3::Zero();
-
-  Vec3 apply(const Vec3& p) const { return rotation * p + translation; }
-  Vec3 apply_inverse(const Vec3& p) const { return rotation.transpose() * (p - translation); }
-};
 
 mesh::TriangleMesh transformed(const mesh::TriangleMesh& m, const RigidTransform& t);
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "slicer/slicer_settings.h"
-#include "slicer/xml_text.h"
+#include "xml_text.h"
 #include "threemf/zip_archive.h"
 
 namespace rolypoly::slicer {

@@ -1,4 +1,4 @@
-#include "slicer/xml_text.h"
+#include "xml_text.h"
 
 #include <fmt/format.h>
 

@@ -11,7 +11,7 @@
 #include <pugixml.hpp>
 #include <unordered_map>
 
-#include "mesh/file_bytes.h"
+#include "core/file_bytes.h"
 #include "mesh/read_detail.h"
 #include "threemf/zip_archive.h"
 
@@ -564,7 +564,7 @@ Result<mesh::TriangleMesh> read_3mf_from_memory(std::string_view bytes,
 
 Result<mesh::TriangleMesh> read_3mf(const std::filesystem::path& path,
                                     const mesh::ReadLimits& limits) {
-  Result<std::string> bytes = mesh::read_file_bytes(path, limits.max_file_bytes);
+  Result<std::string> bytes = read_file_bytes(path, limits.max_file_bytes);
   if (!bytes) return bytes.error();
   return read_3mf_from_memory(*bytes, path.string(), limits);
 }

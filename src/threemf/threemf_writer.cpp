@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "mesh/file_bytes.h"
+#include "core/atomic_file.h"
 #include "threemf/zip_archive.h"
 
 namespace rolypoly::threemf {
@@ -100,7 +100,7 @@ Status write_3mf(const std::vector<BuildObject>& objects, const std::filesystem:
     error.where = path.string();
     return error;
   }
-  return mesh::write_file_atomically(path, *bytes);
+  return write_file_atomically(path, *bytes);
 }
 
 }  // namespace rolypoly::threemf

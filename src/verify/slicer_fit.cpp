@@ -30,15 +30,17 @@ std::vector<mass::Moments> cell_interiors(const design::Design& d,
 }  // namespace
 
 Result<SlicedCells> measure_sliced_cells(const std::filesystem::path& gcode,
-                                         const DesignRecord& design, gcode::ReadOptions options) {
-  const long cells = static_cast<long>(design.nx) * design.ny * design.nz;
+                                         const record::DesignRecord& design,
+                                         gcode::ReadOptions options) {
+  const long cells = static_cast<long>(design.grid.size());
   const int elsewhere = static_cast<int>(cells), base = elsewhere + 1;
-  const RigidMap upper_map = design.upper_to_plate, base_map = design.base_to_plate;
-  if (!design.has_plate)
+  if (!design.plate)
     return make_error(ErrorCode::kInvalidArgument,
                       "the design record has no plate entry to register the G-code");
+  const RigidTransform upper_map = design.plate->upper.toy_to_plate;
+  const RigidTransform base_map = design.plate->base.toy_to_plate;
   const PlateBox base_box = base_plate_box(design, base_map);
-  const DesignRecord* dp = &design;
+  const record::DesignRecord* dp = &design;
   options.max_regions = static_cast<std::size_t>(cells + 2);
   options.region_step_mm = 0.25;
   options.region_of = [=](const Vec3& p) {

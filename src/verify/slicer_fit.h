@@ -28,7 +28,8 @@ struct SlicedCells {
 
 // Errors: those of reading the G-code; kInvalidArgument when U or L has no material.
 Result<SlicedCells> measure_sliced_cells(const std::filesystem::path& gcode,
-                                         const DesignRecord& design, gcode::ReadOptions options);
+                                         const record::DesignRecord& design,
+                                         gcode::ReadOptions options);
 
 struct RefitOutcome {
   double predicted_off_axis_mm = 0.0;  // of the refitted toy as the measured model sees it

@@ -6,7 +6,8 @@
 //
 // Registration uses design.json's plate entry (each object's toy → plate map) when it has
 // one; otherwise it matches the measured bounds of each printed object to the design's
-// part bounds: U is printed cut face down (toy z − base height), L flipped (x, −y, h − z).
+// part bounds (design.json's upper.bounds_*): U is printed cut face down (toy z − base
+// height), L flipped (x, −y, h − z).
 //
 // Only sparse infill is compared per region: the design predicts fraction × infill volume
 // of each region, and does not share the shell (walls, skins) out among regions. A 100 %
@@ -21,18 +22,15 @@
 
 #include "core/progress.h"
 #include "core/result.h"
+#include "core/rigid_transform.h"
 #include "core/vec.h"
 #include "design/toy_check.h"
 #include "design/weight_pocket.h"
 #include "gcode/measure.h"
 #include "mass/mass_properties.h"
+#include "record/design_record.h"
 
 namespace rolypoly::verify {
-
-struct RigidMap {  // p_plate = rotation · p_toy + translation_mm
-  Mat3 rotation = Mat3::Identity();
-  Vec3 translation_mm = Vec3::Zero();
-};
 
 // The plate-frame box around L (its toy bounding box −r…r, 0…h carried by `base_to_plate`),
 // grown by 2 mm: deposits inside it are L's.
@@ -43,59 +41,14 @@ struct PlateBox {
   }
 };
 
-struct DesignRegion {
-  double nominal_percent = 0.0;
-  double fraction = 0.0;           // real volume fraction the design assumed
-  double infill_volume_mm3 = 0.0;  // sparse-infill volume of U in the region
-  std::vector<int> cells;          // grid cells, i + nx·(j + ny·k)
-};
-
-// The part of design.json that verification needs.
-struct DesignRecord {
-  // The filaments' densities, what each part's E weighs (settings.materials; records that name
-  // one material give it to both).
-  double density_g_cm3 = 0.0;       // U's
-  double base_density_g_cm3 = 0.0;  // L's
-  design::BaseShape base;
-  double footprint_radius_mm = 0.0;
-  double margin_limit = 0.9;  // the design's 2a·c_M limit (settings.margin_limit)
-  double upper_mass_g = 0.0, base_mass_g = 0.0;
-  Vec3 upper_com_mm = Vec3::Zero(), base_com_mm = Vec3::Zero(), toy_com_mm = Vec3::Zero();
-  Vec3 grid_origin_mm = Vec3::Zero();
-  double cell_mm = 0.0;
-  int nx = 0, ny = 0, nz = 0;
-  std::vector<DesignRegion> regions;
-  bool has_plate = false;  // toy → plate maps read from the file
-  RigidMap upper_to_plate, base_to_plate;
-  // Part bounds in the toy frame, for registration without a plate entry (U's are
-  // optional: when absent, U's extent is not checked).
-  Vec3 upper_min_mm = Vec3::Zero(), upper_max_mm = Vec3::Zero();
-  bool has_upper_bounds = false;
-  // The weight in L's pocket (design.json "weight_pocket"): not in the G-code, so its
-  // moments are added to the printed base's for the balance verdict.
-  std::optional<design::WeightPocket> pocket;
-  std::string pause_gcode;  // the printer profile's pause command, for the pocket
-  // L's plastic alone: base_mass_g and base_com_mm less the weight, what L's G-code deposits.
-  double base_plastic_mass_g = 0.0;
-  Vec3 base_plastic_com_mm = Vec3::Zero();
-};
-
-// Reads and parses a design.json; when it has no plate entry, U's toy-frame bounds come from
-// the upper.stl beside it (registration by bounds needs them). Errors: kIo when unreadable,
-// kParse as parse_design_record.
-Result<DesignRecord> load_design_record(const std::filesystem::path& path);
-
-PlateBox base_plate_box(const DesignRecord& design, const RigidMap& base_to_plate);
+PlateBox base_plate_box(const record::DesignRecord& design, const RigidTransform& base_to_plate);
 
 // The design grid cell (i + nx·(j + ny·k)) of U that holds a plate point, or −1 off the grid.
-int upper_grid_cell(const DesignRecord& design, const RigidMap& upper_to_plate,
+int upper_grid_cell(const record::DesignRecord& design, const RigidTransform& upper_to_plate,
                     const Vec3& plate_mm);
 
 // Moments about the plate origin → moments about the toy origin, p_toy = Rᵀ(p − t).
-mass::Moments plate_to_toy(const mass::Moments& plate, const RigidMap& toy_to_plate);
-
-// Errors: kParse with `name` when the JSON is malformed or misses a needed field.
-Result<DesignRecord> parse_design_record(std::string_view json_text, std::string_view name);
+mass::Moments plate_to_toy(const mass::Moments& plate, const RigidTransform& toy_to_plate);
 
 struct RegionCheck {
   double nominal_percent = 0.0;
@@ -111,9 +64,9 @@ struct PartMeasure {
 };
 
 struct VerifyReport {
-  gcode::ExtrusionReport extrusion;        // the whole file, plate frame
-  std::string registration;                // "design.json plate transform" or "bounds matching"
-  RigidMap upper_to_plate, base_to_plate;  // the registration found
+  gcode::ExtrusionReport extrusion;  // the whole file, plate frame
+  std::string registration;          // "design.json plate transform" or "bounds matching"
+  RigidTransform upper_to_plate, base_to_plate;  // the registration found
   PartMeasure upper, base;
   gcode::FeatureTotals unassigned;  // model material in neither part
   std::vector<RegionCheck> regions;
@@ -126,7 +79,7 @@ struct VerifyReport {
 // Errors: those of gcode::measure_gcode, kInvalidArgument when the print cannot be
 // registered (not two objects, or they do not match the design's parts).
 Result<VerifyReport> verify_print(const std::filesystem::path& gcode_path,
-                                  const DesignRecord& design, gcode::ReadOptions options,
+                                  const record::DesignRecord& design, gcode::ReadOptions options,
                                   const ProgressFn& progress = {});
 
 }  // namespace rolypoly::verify

@@ -9,7 +9,8 @@ endif()
 # Asserts on (-UNDEBUG) whatever the build type: a broken precondition is a finding too.
 set(ROLYPOLY_FUZZ_SANITIZERS -UNDEBUG -fsanitize=address,undefined -fno-omit-frame-pointer
     -fno-sanitize-recover=undefined)
-foreach(lib rolypoly_lib rolypoly_printer)
+get_property(ROLYPOLY_LIBRARY_TARGETS GLOBAL PROPERTY ROLYPOLY_LIBRARY_TARGETS)
+foreach(lib ${ROLYPOLY_LIBRARY_TARGETS} rolypoly_printer)
   target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${ROLYPOLY_FUZZ_SANITIZERS})
   # Whatever links an instrumented library needs the sanitizer runtimes.
   target_link_options(${lib} INTERFACE -fsanitize=address,undefined)

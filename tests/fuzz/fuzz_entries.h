@@ -19,6 +19,7 @@
 #include "print_model/profiles.h"
 #include "printer/protocol.h"
 #include "printer/reply.h"
+#include "record/design_record.h"
 #include "threemf/threemf_reader.h"
 #include "verify/verify.h"
 
@@ -89,22 +90,28 @@ inline std::string run_threemf_xml(std::string_view xml) {
   return {};
 }
 
-// design.json as rolypoly verify reads it (verify::parse_design_record): what it accepts
-// must hold what verify relies on (a positive density, base and grid, cells on the grid).
+// design.json as every command reads it (record::parse_design_record): what it accepts must
+// hold what verify relies on (a positive density, base and grid, cells on the grid), and
+// written back and read again it must be the same record.
 inline std::string run_design_record(std::string_view json) {
-  auto result = verify::parse_design_record(json, "fuzz.json");
+  auto result = record::parse_design_record(json, "fuzz.json");
   if (!result) return error_is_placed(result.error()) ? "" : "an error without message or place";
-  const verify::DesignRecord& r = *result;
-  if (!(r.density_g_cm3 > 0) || !(r.base.a_per_mm > 0) || !(r.base.radius_mm > 0) ||
-      !(r.cell_mm > 0) || r.nx <= 0 || r.ny <= 0 || r.nz <= 0)
+  const record::DesignRecord& r = *result;
+  if (!(r.settings.material.density_g_cm3 > 0) || !(r.base.shape.a_per_mm > 0) ||
+      !(r.base.shape.radius_mm > 0) || !(r.grid.cell_mm > 0) || r.grid.nx <= 0 || r.grid.ny <= 0 ||
+      r.grid.nz <= 0)
     return "an accepted record with a non-positive density, base or grid";
-  const long long cells = static_cast<long long>(r.nx) * r.ny * r.nz;
-  for (const verify::DesignRegion& region : r.regions) {
+  const long long cells = static_cast<long long>(r.grid.size());
+  for (const record::RegionRecord& region : r.regions) {
     for (int c : region.cells) {
       if (c < 0 || c >= cells) return "an accepted region cell off the grid";
     }
   }
-  (void)verify::base_plate_box(r, r.base_to_plate);
+  if (r.plate) (void)verify::base_plate_box(r, r.plate->base.toy_to_plate);
+  auto again = record::parse_design_record(record::to_json(r).dump(), "again.json");
+  if (!again) return "a record written back is refused: " + again.error().message;
+  if (record::design_hash(*again) != record::design_hash(r))
+    return "a record changes on a round trip";
   return {};
 }
 

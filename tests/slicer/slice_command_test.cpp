@@ -84,9 +84,14 @@ std::vector<RegionFigures> measure_regions(const fs::path& gcode, const json& d,
     f.predicted_mm3 = f.fraction * f.infill_volume_mm3;
     regions.push_back(f);
   }
+  // The plate map read here by hand, not by the record module.
   RigidTransform upper;
   for (const json& o : d.at("plate").at("objects"))
-    if (o["name"] == "upper") upper = *transform_from_json(o.at("toy_to_plate"));
+    if (o["name"] == "upper")
+      for (int i = 0; i < 3; ++i) {
+        for (int k = 0; k < 3; ++k) upper.rotation(i, k) = o["toy_to_plate"]["rotation"][i][k];
+        upper.translation_mm[i] = o["toy_to_plate"]["translation_mm"][i];
+      }
   gcode::ReadOptions options;
   options.filament_diameter_mm = filament_mm;
   options.bead_below_nozzle = true;

@@ -21,6 +21,8 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kCli = ROLYPOLY_CLI_PATH;
 
+using record::DesignRecord;
+using record::parse_design_record;
 using test::have_program;
 
 std::string read_text(const fs::path& p) { return test::read_text(p.string()); }
@@ -66,16 +68,20 @@ TEST_F(VerifyPrusaSlicer, SlicedSpotRightsItselfWithinFifteenPercentOfTheDesigne
   Result<VerifyReport> r = verify_print(gcode_, *design, options);
   ASSERT_TRUE(r) << r.error().message;
   EXPECT_TRUE(r->check.rights_itself()) << design::to_string(r->check.balance);
-  const double designed = design->upper_mass_g + design->base_mass_g;
+  const double designed = design->result.check.upper.mass_g + design->result.check.base.mass_g;
   EXPECT_NEAR(r->check.whole.mass_g, designed, 0.15 * designed);
-  EXPECT_NEAR(r->upper.mass.mass_g, design->upper_mass_g, 0.15 * design->upper_mass_g);
-  EXPECT_NEAR(r->base.mass.mass_g, design->base_mass_g, 0.15 * design->base_mass_g);
+  EXPECT_NEAR(r->upper.mass.mass_g, design->result.check.upper.mass_g,
+              0.15 * design->result.check.upper.mass_g);
+  EXPECT_NEAR(r->base.mass.mass_g, design->result.check.base.mass_g,
+              0.15 * design->result.check.base.mass_g);
   // Registered: L's centre of mass is on its axis at about ⅔ h... below h.
   EXPECT_NEAR(r->base.mass.center_of_mass_mm.x(), 0.0, 0.3);
   EXPECT_NEAR(r->base.mass.center_of_mass_mm.y(), 0.0, 0.3);
-  EXPECT_NEAR(r->base.mass.center_of_mass_mm.z(), design->base_com_mm.z(), 0.5);
-  EXPECT_GT(r->upper.mass.center_of_mass_mm.z(), design->base.height_mm());
-  EXPECT_NEAR(r->check.whole.center_of_mass_mm.z(), design->toy_com_mm.z(), 2.0);
+  EXPECT_NEAR(r->base.mass.center_of_mass_mm.z(), design->result.check.base.center_of_mass_mm.z(),
+              0.5);
+  EXPECT_GT(r->upper.mass.center_of_mass_mm.z(), design->base.shape.height_mm());
+  EXPECT_NEAR(r->check.whole.center_of_mass_mm.z(),
+              design->result.check.whole.center_of_mass_mm.z(), 2.0);
   ASSERT_EQ(r->regions.size(), design->regions.size());
   // The big regions get sparse infill where the design put them.
   for (const RegionCheck& c : r->regions)
@@ -92,7 +98,7 @@ TEST_F(VerifyPrusaSlicer, RegistersByBoundsWithoutAPlateEntry) {
   options.bead_below_nozzle = true;
   Result<VerifyReport> with = verify_print(gcode_, *design, options);
   ASSERT_TRUE(with);
-  design->has_plate = false;
+  design->plate.reset();
   Result<VerifyReport> without = verify_print(gcode_, *design, options);
   ASSERT_TRUE(without) << without.error().message;
   EXPECT_NE(without->registration.find("bounds"), std::string::npos);
@@ -147,10 +153,11 @@ TEST(VerifyCuraEngine, SlicedSpotRightsItselfWithItsCentreOfMassOnTheAxis) {
   Result<VerifyReport> r = verify_print(folder + "/toy.cura.gcode", *design, options);
   ASSERT_TRUE(r) << r.error().message;
   EXPECT_TRUE(r->check.rights_itself());
-  const double designed = design->upper_mass_g + design->base_mass_g;
+  const double designed = design->result.check.upper.mass_g + design->result.check.base.mass_g;
   EXPECT_NEAR(r->check.whole.mass_g, designed, 0.15 * designed);
   EXPECT_LT(r->check.off_axis_mm, 0.5);
-  EXPECT_NEAR(r->check.whole.center_of_mass_mm.z(), design->toy_com_mm.z(), 1.0);
+  EXPECT_NEAR(r->check.whole.center_of_mass_mm.z(),
+              design->result.check.whole.center_of_mass_mm.z(), 1.0);
 }
 
 TEST(VerifyErrors, UnreadableInputExitsThree) {

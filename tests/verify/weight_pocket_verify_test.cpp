@@ -27,6 +27,8 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kCli = ROLYPOLY_CLI_PATH;
 
+using record::DesignRecord;
+using record::parse_design_record;
 using test::have_program;
 
 std::string read_text(const fs::path& p) { return test::read_text(p.string()); }
@@ -86,10 +88,10 @@ TEST_F(WeightPocketPrusaSlicer, DesignRecordHasThePocketAndItsClosingLayer) {
   EXPECT_LE(top + 1.0, h + 1e-9);  // and over it
   Result<DesignRecord> r = record();
   ASSERT_TRUE(r) << r.error().describe();
-  ASSERT_TRUE(r->pocket);
-  EXPECT_NEAR(r->pocket->bottom_z_mm, bottom, 1e-12);
-  EXPECT_NEAR(r->pocket->weight.mass_g(), 8.4194, 1e-4);
-  EXPECT_EQ(r->pause_gcode, "M601");
+  ASSERT_TRUE(r->weight_pocket);
+  EXPECT_NEAR(r->weight_pocket->bottom_z_mm, bottom, 1e-12);
+  EXPECT_NEAR(r->weight_pocket->weight.mass_g(), 8.4194, 1e-4);
+  EXPECT_EQ(r->settings.printer.pause_gcode, "M601");
 }
 
 TEST_F(WeightPocketPrusaSlicer, BaseStlIsAClosedSolidWithTheVoid) {
@@ -112,7 +114,7 @@ TEST_F(WeightPocketPrusaSlicer, BaseStlIsAClosedSolidWithTheVoid) {
 TEST_F(WeightPocketPrusaSlicer, TheGcodeLeavesTheCavityEmptyAndClosesIt) {
   need_gcode();
   const nlohmann::json d = doc();
-  RigidMap base_map;
+  RigidTransform base_map;
   for (const auto& o : d.at("plate").at("objects"))
     if (o.at("name") == "base")
       for (int i = 0; i < 3; ++i)
@@ -152,8 +154,8 @@ TEST_F(WeightPocketPrusaSlicer, ThePauseGoesBeforeTheFirstLayerOverTheRoof) {
   need_gcode();
   Result<DesignRecord> r = record();
   ASSERT_TRUE(r);
-  const double roof = r->pocket->closing_plate_z_mm(r->base);
-  gcode::PauseSpec spec{roof, r->pause_gcode, "12.7 mm steel ball, 8.42 g"};
+  const double roof = r->weight_pocket->closing_plate_z_mm(r->base.shape);
+  gcode::PauseSpec spec{roof, r->settings.printer.pause_gcode, "12.7 mm steel ball, 8.42 g"};
   gcode::PauseResult result;
   Result<std::string> out = gcode::insert_pause(read_text(gcode_), spec, &result);
   ASSERT_TRUE(out) << out.error().describe();
@@ -174,21 +176,22 @@ TEST_F(WeightPocketPrusaSlicer, VerifyCountsTheWeightThatIsNotInTheGcode) {
   Result<VerifyReport> with = verify_print(gcode_, *design, options);
   ASSERT_TRUE(with) << with.error().describe();
   DesignRecord no_ball = *design;
-  no_ball.pocket.reset();
+  no_ball.weight_pocket.reset();
   Result<VerifyReport> without = verify_print(gcode_, no_ball, options);
   ASSERT_TRUE(without);
-  const double ball = design->pocket->weight.mass_g();
+  const double ball = design->weight_pocket->weight.mass_g();
   EXPECT_NEAR(with->check.base.mass_g, with->base.mass.mass_g + ball, 1e-9);
   // What L's G-code deposits compares with L's designed plastic, not with plastic and ball.
-  EXPECT_NEAR(design->base_mass_g - design->base_plastic_mass_g, ball, 1e-9);
-  EXPECT_NEAR(with->base.mass.mass_g, design->base_plastic_mass_g,
-              0.15 * design->base_plastic_mass_g);
-  EXPECT_NEAR(with->base.mass.center_of_mass_mm.z(), design->base_plastic_com_mm.z(), 0.8);
+  const record::PartMass plastic = record::base_plastic(*design);
+  EXPECT_NEAR(design->result.check.base.mass_g - plastic.mass_g, ball, 1e-9);
+  EXPECT_NEAR(with->base.mass.mass_g, plastic.mass_g, 0.15 * plastic.mass_g);
+  EXPECT_NEAR(with->base.mass.center_of_mass_mm.z(), plastic.center_of_mass_mm.z(), 0.8);
   EXPECT_NEAR(with->check.whole.mass_g - without->check.whole.mass_g, ball, 1e-9);
   EXPECT_LT(with->check.whole.center_of_mass_mm.z(),
             without->check.whole.center_of_mass_mm.z() - 0.5);
   EXPECT_TRUE(with->check.rights_itself()) << design::to_string(with->check.balance);
-  EXPECT_NEAR(with->check.whole.center_of_mass_mm.z(), design->toy_com_mm.z(), 2.0);
+  EXPECT_NEAR(with->check.whole.center_of_mass_mm.z(),
+              design->result.check.whole.center_of_mass_mm.z(), 2.0);
   bool noted = false;
   for (const std::string& n : with->notes)
     noted |= n.find("not in the G-code") != std::string::npos;

@@ -1,31 +1,44 @@
-#include "report/atomic_file.h"
+#include "core/atomic_file.h"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
-#include <string>
 #include <utility>
 
-namespace rolypoly::report {
+namespace rolypoly {
 namespace {
 
 constexpr std::size_t kBufferBytes = std::size_t{1} << 20;
 
-Error io_error(const std::string& what, const std::filesystem::path& path) {
-  return make_error(ErrorCode::kIo, what + ": " + std::strerror(errno), path.string());
+Error io_error(const std::string& what, const std::filesystem::path& path, int err) {
+  return make_error(
+      ErrorCode::kIo,
+      fmt::format("{} ({}); check free space and permissions", what, std::strerror(err)),
+      path.string());
 }
 
 }  // namespace
 
 Result<AtomicFile> AtomicFile::create(const std::filesystem::path& target) {
+  const std::string base = target.filename().string();
+  if (base.empty() || base == "." || base == "..")
+    return make_error(ErrorCode::kIo, "the output path names a folder, not a file",
+                      target.string());
   const std::filesystem::path folder = target.has_parent_path() ? target.parent_path() : ".";
-  std::string tmpl = (folder / ("." + target.filename().string() + ".XXXXXX")).string();
-  const int fd = ::mkstemp(tmpl.data());
-  if (fd < 0) return io_error("cannot create a file in this folder", target);
-  return AtomicFile(target, tmpl, fd);
+  // A name of our own in the same folder (rename stays within one file system), created
+  // exclusively with mode 0666 so that the umask applies as for any new file.
+  for (int attempt = 0; attempt < 1000; ++attempt) {
+    std::filesystem::path temp = folder / fmt::format(".{}.{}-{}.tmp", base, ::getpid(), attempt);
+    const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0) return AtomicFile(target, std::move(temp), fd);
+    if (errno != EEXIST) break;
+  }
+  return io_error("cannot create a file in the output folder; check that it exists and is writable",
+                  target, errno);
 }
 
 AtomicFile::AtomicFile(std::filesystem::path target, std::filesystem::path temp, int fd)
@@ -54,7 +67,7 @@ Status AtomicFile::flush() {
     const ssize_t n = ::write(fd_, buffer_.data() + written, buffer_.size() - written);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
-      const Error e = io_error("write failed", target_);
+      const Error e = io_error("cannot write the file", target_, n < 0 ? errno : ENOSPC);
       discard();
       return e;
     }
@@ -76,18 +89,22 @@ Status AtomicFile::commit() {
   if (fd_ < 0)
     return make_error(ErrorCode::kIo, "commit after the file was closed", target_.string());
   if (Status s = flush(); !s.ok()) return s;
-  struct stat st {};
-  const mode_t mode = ::stat(target_.c_str(), &st) == 0 ? (st.st_mode & 07777) : 0644;
-  ::fchmod(fd_, mode);
+  // A replaced file keeps its mode; a new one keeps the umask's.
+  if (struct stat st{}; ::stat(target_.c_str(), &st) == 0) ::fchmod(fd_, st.st_mode & 07777);
   if (::fsync(fd_) != 0) {
-    const Error e = io_error("write failed", target_);
+    const Error e = io_error("cannot flush the file", target_, errno);
     discard();
     return e;
   }
-  ::close(fd_);
-  fd_ = -1;
+  if (::close(std::exchange(fd_, -1)) != 0) {
+    const Error e = io_error("cannot close the file", target_, errno);
+    ::unlink(temp_.c_str());
+    return e;
+  }
   if (::rename(temp_.c_str(), target_.c_str()) != 0) {
-    const Error e = io_error("cannot replace the file", target_);
+    const Error e = io_error(
+        "cannot replace the file; check that it is not a folder and that the folder is writable",
+        target_, errno);
     ::unlink(temp_.c_str());
     return e;
   }
@@ -101,4 +118,4 @@ Status write_file_atomically(const std::filesystem::path& path, std::string_view
   return file->commit();
 }
 
-}  // namespace rolypoly::report
+}  // namespace rolypoly
