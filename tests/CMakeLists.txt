@@ -11,7 +11,6 @@ target_link_libraries(rolypoly_tests PRIVATE rolypoly_lib rolypoly_printer GTest
 target_compile_definitions(rolypoly_tests PRIVATE
   ROLYPOLY_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   ROLYPOLY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  ROLYPOLY_SHARED_MESHES_DIR="${PROJECT_SOURCE_DIR}/../shared/meshes"
   ROLYPOLY_CLI_PATH="$<TARGET_FILE:rolypoly>")
 add_dependencies(rolypoly_tests rolypoly)
 # Integration tests shell out to the CLI, the slicers and pseudo-terminals: run them
@@ -44,3 +43,15 @@ if(ROLYPOLY_BUILD_BENCH)
       ROLYPOLY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endif()
 endif()
+
+# The layers (docs/architecture.md): every include of src/ follows them, and the build refuses
+# one that does not.
+add_test(NAME Layering.IncludesFollowTheLayers
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DLAYERS_FILE=${CMAKE_BINARY_DIR}/layers.cmake
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers.cmake)
+add_test(NAME Layering.AnIncludeAgainstTheLayersDoesNotBuild
+         COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER}
+                 -DINCLUDE_DIR=${CMAKE_BINARY_DIR}/include/rolypoly_mesh
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/layering
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_include_refused.cmake)

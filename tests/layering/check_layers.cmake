@@ -1,0 +1,80 @@
+# Checks every #include "topic/file.h" of src/ against the layers the build defines
+# (src/CMakeLists.txt writes them to LAYERS_FILE): a file of one target may include the public
+# headers of its own topics and of the targets it depends on, directly or not, and never another
+# topic's private header. The build refuses such includes too (each target sees only its own
+# include folder); this check also covers headers no translation unit includes, and names the
+# file and line.
+#   cmake -DSOURCE_DIR=<repo> -DLAYERS_FILE=<build>/layers.cmake -P check_layers.cmake
+cmake_minimum_required(VERSION 3.22)
+include(${LAYERS_FILE})
+
+# Transitive closure of the rolypoly targets each target depends on.
+function(closure target out)
+  set(seen ${target})
+  set(todo ${target})
+  while(todo)
+    list(POP_FRONT todo t)
+    foreach(d ${layer_${t}_depends})
+      if(d MATCHES "^rolypoly_" AND NOT d IN_LIST seen)
+        list(APPEND seen ${d})
+        list(APPEND todo ${d})
+      endif()
+    endforeach()
+  endwhile()
+  set(${out} ${seen} PARENT_SCOPE)
+endfunction()
+
+set(all_topics)
+set(all_private)
+foreach(layer ${layers})
+  foreach(topic ${layer_${layer}_topics})
+    set(owner_${topic} ${layer})
+    list(APPEND all_topics ${topic})
+  endforeach()
+  list(APPEND all_private ${layer_${layer}_private})
+endforeach()
+
+set(violations 0)
+foreach(layer ${layers})
+  closure(${layer} reach)
+  set(allowed)
+  foreach(t ${reach})
+    list(APPEND allowed ${layer_${t}_topics})
+  endforeach()
+  foreach(topic ${layer_${layer}_topics})
+    file(GLOB_RECURSE files ${SOURCE_DIR}/src/${topic}/*.h ${SOURCE_DIR}/src/${topic}/*.cpp)
+    foreach(file ${files})
+      file(STRINGS ${file} lines REGEX "^#include \"[a-z_0-9]+/")
+      foreach(line ${lines})
+        string(REGEX REPLACE "^#include \"(([a-z_0-9]+)/[^\"]+)\".*$" "\\1" header "${line}")
+        string(REGEX REPLACE "/.*$" "" included_topic "${header}")
+        file(RELATIVE_PATH where ${SOURCE_DIR} ${file})
+        get_filename_component(folder ${file} DIRECTORY)
+        if(EXISTS ${folder}/${header})
+          continue()  # relative to the including file: its own topic's
+        endif()
+        if(included_topic IN_LIST all_topics AND NOT included_topic IN_LIST allowed)
+          message(SEND_ERROR "${where}: includes ${header}, but ${layer} does not depend on "
+                             "${owner_${included_topic}} (docs/architecture.md)")
+          math(EXPR violations "${violations} + 1")
+        elseif(header IN_LIST all_private AND NOT included_topic STREQUAL topic)
+          message(SEND_ERROR "${where}: includes ${header}, a private header of ${included_topic}")
+          math(EXPR violations "${violations} + 1")
+        elseif(header IN_LIST all_private)
+          message(SEND_ERROR "${where}: includes its own topic's private ${header} by its topic "
+                             "path; include it by name (\"${header}\" without the folder)")
+          math(EXPR violations "${violations} + 1")
+        elseif(NOT included_topic IN_LIST all_topics AND NOT included_topic STREQUAL "cli"
+               AND NOT (included_topic STREQUAL "printer" AND topic STREQUAL "cli"))
+          message(SEND_ERROR "${where}: includes ${header} of no library topic")
+          math(EXPR violations "${violations} + 1")
+        endif()
+      endforeach()
+    endforeach()
+  endforeach()
+endforeach()
+if(violations GREATER 0)
+  message(FATAL_ERROR "${violations} include(s) against the layers")
+endif()
+list(LENGTH layers count)
+message(STATUS "includes of ${count} library targets follow the layers")
