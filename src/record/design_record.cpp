@@ -389,9 +389,12 @@ design::BaseMaterialChoice read_choice(const Node& n) {
   if (n.has_value("reference")) c.reference = trial_index(c, n["reference"]);
   if (n.has_value("gain_against_reference")) {
     const Node g = n["gain_against_reference"];
-    c.gain = design::MaterialGain{g["objective"].number(),        g["amplitude_deg"].number(),
-                                  g["margin_mm"].number(),        g["lean_per_0_1mm_deg"].number(),
-                                  g["lean_per_0_1mm_glue_deg"].number(), g["base_mass_g"].number()};
+    c.gain = design::MaterialGain{g["objective"].number(),
+                                  g["amplitude_deg"].number(),
+                                  g["margin_mm"].number(),
+                                  g["lean_per_0_1mm_deg"].number(),
+                                  g["lean_per_0_1mm_glue_deg"].number(),
+                                  g["base_mass_g"].number()};
   }
   return c;
 }
