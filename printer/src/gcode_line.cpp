@@ -41,25 +41,27 @@ std::string frame_line(long number, std::string_view command) {
 }
 
 Status check_sendable(std::string_view command, long number_hint) {
-  if (command.empty()) return {StatusCode::kInvalidArgument, "empty command"};
+  if (command.empty()) return make_error(ErrorCode::kInvalidArgument, "empty command");
   for (char c : command) {
     const auto u = static_cast<unsigned char>(c);
     if (u < 0x20 || u >= 0x7f) {
-      return {StatusCode::kInvalidArgument,
-              "command holds a non-ASCII or control byte; firmware reads ASCII only"};
+      return make_error(ErrorCode::kInvalidArgument,
+                        "command holds a non-ASCII or control byte; firmware reads ASCII only");
     }
     if (c == '*') {
-      return {StatusCode::kInvalidArgument, "command holds '*', which ends the checksummed part"};
+      return make_error(ErrorCode::kInvalidArgument,
+                        "command holds '*', which ends the checksummed part");
     }
   }
   const std::size_t framed = frame_line(number_hint, command).size();
   if (framed > kMaxFramedBytes) {
-    return {StatusCode::kInvalidArgument,
-            fmt::format("command is {} bytes framed, over the {}-byte line limit of Marlin and "
-                        "Prusa firmware; shorten it",
-                        framed, kMaxFramedBytes)};
+    return make_error(
+        ErrorCode::kInvalidArgument,
+        fmt::format("command is {} bytes framed, over the {}-byte line limit of Marlin and "
+                    "Prusa firmware; shorten it",
+                    framed, kMaxFramedBytes));
   }
-  return {};
+  return ok_status();
 }
 
 std::string command_word(std::string_view command) {

@@ -14,10 +14,10 @@ JournalWriter::~JournalWriter() {
 Status JournalWriter::open(const std::string& path, const std::string& job_path,
                            std::int64_t commands) {
   file_ = std::fopen(path.c_str(), "w");
-  if (!file_) return {StatusCode::kIo, fmt::format("cannot write the journal {}", path)};
+  if (!file_) return make_error(ErrorCode::kIo, fmt::format("cannot write the journal {}", path));
   fmt::print(file_, "rolypoly-journal 1\njob {} {}\n", job_path, commands);
   std::fflush(file_);
-  return {};
+  return ok_status();
 }
 
 void JournalWriter::ack(std::int64_t acknowledged, int layer, double z_mm) {
@@ -34,10 +34,10 @@ void JournalWriter::end(const std::string& outcome, const std::string& message) 
 
 Result<JournalRecord> read_journal(const std::string& path) {
   std::ifstream in(path);
-  if (!in) return Status{StatusCode::kIo, fmt::format("cannot read the journal {}", path)};
+  if (!in) return make_error(ErrorCode::kIo, fmt::format("cannot read the journal {}", path));
   std::string line;
   if (!std::getline(in, line) || line != "rolypoly-journal 1") {
-    return Status{StatusCode::kInvalidArgument, fmt::format("{} is not a rolypoly journal", path)};
+    return make_error(ErrorCode::kParse, fmt::format("{} is not a rolypoly journal", path));
   }
   JournalRecord r;
   while (std::getline(in, line)) {

@@ -3,6 +3,9 @@
 #include <libserialport.h>
 #include <libusb.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <thread>
 
@@ -25,7 +28,7 @@ int hotplug_arrived(libusb_context*, libusb_device* device, libusb_hotplug_event
 Result<std::vector<PortInfo>> list_ports(const UsbIdTable& table) {
   sp_port** ports = nullptr;
   if (sp_list_ports(&ports) != SP_OK) {
-    return Status{StatusCode::kDevice, "libserialport could not list the serial ports"};
+    return make_error(ErrorCode::kDevice, "libserialport could not list the serial ports");
   }
   std::vector<PortInfo> out;
   for (sp_port** p = ports; *p; ++p) {
@@ -56,7 +59,7 @@ Result<std::vector<PortInfo>> list_ports(const UsbIdTable& table) {
 
 Result<std::vector<UsbInfo>> list_usb_matches(const UsbIdTable& table) {
   libusb_context* ctx = nullptr;
-  if (libusb_init(&ctx) != 0) return Status{StatusCode::kDevice, "libusb could not start"};
+  if (libusb_init(&ctx) != 0) return make_error(ErrorCode::kDevice, "libusb could not start");
   libusb_device** list = nullptr;
   const ssize_t n = libusb_get_device_list(ctx, &list);
   std::vector<UsbInfo> out;
@@ -108,10 +111,91 @@ Result<PortInfo> wait_for_printer(const UsbIdTable& table, int timeout_s) {
   if (hotplug) libusb_hotplug_deregister_callback(ctx, handle);
   if (usb) libusb_exit(ctx);
   if (found) return *found;
-  return Status{StatusCode::kTimeout,
-                fmt::format("no known printer was plugged in within {} s; pass --port for one "
-                            "the table does not know",
-                            timeout_s)};
+  return make_error(ErrorCode::kTimeout,
+                    fmt::format("no known printer was plugged in within {} s; pass --port for one "
+                                "the table does not know",
+                                timeout_s));
+}
+
+Result<PortChoice> choose_port(const UsbIdTable* table, const std::string& requested, int wait_s) {
+  PortChoice choice;
+  if (requested.empty()) {
+    if (table == nullptr) {
+      return make_error(ErrorCode::kInvalidArgument,
+                        "no port given and no USB ID table to find a printer with");
+    }
+    auto found = wait_for_printer(*table, wait_s);
+    if (!found.ok()) return found.error();
+    choice.path = found->path;
+    choice.usb = found->has_usb_ids;
+    choice.vid = found->vid;
+    choice.pid = found->pid;
+    choice.serial = found->serial;
+    if (found->match) {
+      choice.profile = found->match->firmware;
+      choice.board = found->match->name;
+    }
+    return choice;
+  }
+  choice.path = requested;
+  if (table == nullptr) return choice;
+  // /dev/serial/by-id/... links resolve to the tty libserialport lists.
+  char resolved[4096];
+  const ssize_t n = ::readlink(requested.c_str(), resolved, sizeof resolved - 1);
+  std::string real = requested;
+  if (n > 0) {
+    resolved[n] = 0;
+    real = resolved[0] == '/' ? std::string(resolved)
+                              : requested.substr(0, requested.rfind('/') + 1) + resolved;
+  }
+  if (auto ports = list_ports(*table); ports.ok()) {
+    for (const auto& p : *ports) {
+      if (p.path != requested && p.path != real) continue;
+      choice.usb = p.has_usb_ids;
+      choice.vid = p.vid;
+      choice.pid = p.pid;
+      choice.serial = p.serial;
+      if (p.match) {
+        choice.profile = p.match->firmware;
+        choice.board = p.match->name;
+      }
+    }
+  }
+  return choice;
+}
+
+Result<std::string> wait_for_same_printer(const PortChoice& choice, int timeout_s,
+                                          const std::function<bool()>& keep_waiting) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(timeout_s);
+  const UsbIdTable none;
+  for (;;) {
+    if (choice.usb) {
+      if (auto ports = list_ports(none); ports.ok()) {
+        for (const auto& p : *ports) {
+          if (p.has_usb_ids && p.vid == choice.vid && p.pid == choice.pid &&
+              p.serial == choice.serial) {
+            return p.path;
+          }
+        }
+      }
+    } else {
+      struct stat st {};
+      // The path is back and is a terminal device again (a link now pointing at a new one).
+      if (::stat(choice.path.c_str(), &st) == 0 && S_ISCHR(st.st_mode)) return choice.path;
+    }
+    if (std::chrono::steady_clock::now() >= end) break;
+    if (keep_waiting && !keep_waiting()) {
+      return make_error(ErrorCode::kCancelled, "stopped waiting for the printer to come back");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(choice.usb ? 500 : 50));
+  }
+  return make_error(
+      ErrorCode::kDevice,
+      choice.usb
+          ? fmt::format("the printer ({:04x}:{:04x}, serial {}) did not come back within {} s",
+                        choice.vid, choice.pid, choice.serial.empty() ? "-" : choice.serial,
+                        timeout_s)
+          : fmt::format("{} did not come back within {} s", choice.path, timeout_s));
 }
 
 }  // namespace rolypoly::printer

@@ -11,12 +11,12 @@ namespace {
 
 Result<nlohmann::json> read_json(const std::string& path) {
   std::ifstream in(path);
-  if (!in) return Status{StatusCode::kIo, fmt::format("cannot read {}", path)};
+  if (!in) return make_error(ErrorCode::kIo, fmt::format("cannot read {}", path));
   std::stringstream ss;
   ss << in.rdbuf();
   auto j = nlohmann::json::parse(ss.str(), nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded())
-    return Status{StatusCode::kInvalidArgument, fmt::format("{}: not valid JSON", path)};
+    return make_error(ErrorCode::kParse, fmt::format("{}: not valid JSON", path));
   return j;
 }
 
@@ -57,7 +57,7 @@ T get_or(const nlohmann::json& j, const char* key, T fallback) {
 Result<UsbIdTable> UsbIdTable::parse(const std::string& json_text) {
   auto j = nlohmann::json::parse(json_text, nullptr, false);
   if (j.is_discarded() || !j.is_object() || !j.contains("devices") || !j["devices"].is_array()) {
-    return Status{StatusCode::kInvalidArgument, "usb_ids: expected an object with a devices array"};
+    return make_error(ErrorCode::kParse, "usb_ids: expected an object with a devices array");
   }
   UsbIdTable table;
   std::size_t i = 0;
@@ -66,8 +66,8 @@ Result<UsbIdTable> UsbIdTable::parse(const std::string& json_text) {
     auto vid = d.is_object() && d.contains("vid") ? hex16(d["vid"]) : std::nullopt;
     auto pid = d.is_object() && d.contains("pid") ? hex16(d["pid"]) : std::nullopt;
     if (!vid || !pid) {
-      return Status{StatusCode::kInvalidArgument,
-                    fmt::format("usb_ids: device {} needs 4-digit hex vid and pid", i)};
+      return make_error(ErrorCode::kParse,
+                        fmt::format("usb_ids: device {} needs 4-digit hex vid and pid", i));
     }
     UsbDevice dev{*vid,
                   *pid,
@@ -82,11 +82,11 @@ Result<UsbIdTable> UsbIdTable::parse(const std::string& json_text) {
 
 Result<UsbIdTable> UsbIdTable::load(const std::string& path) {
   std::ifstream in(path);
-  if (!in) return Status{StatusCode::kIo, fmt::format("cannot read {}", path)};
+  if (!in) return make_error(ErrorCode::kIo, fmt::format("cannot read {}", path));
   std::stringstream ss;
   ss << in.rdbuf();
   auto t = parse(ss.str());
-  if (!t.ok()) return Status{t.status().code(), fmt::format("{}: {}", path, t.status().message())};
+  if (!t.ok()) return make_error(t.error().code, t.error().message, path);
   return t;
 }
 
@@ -107,10 +107,9 @@ void FirmwareProfile::apply(ProtocolConfig& config) const {
 
 Result<std::map<std::string, FirmwareProfile>> load_firmware_profiles(const std::string& path) {
   auto j = read_json(path);
-  if (!j.ok()) return j.status();
+  if (!j.ok()) return j.error();
   if (!j->is_object() || !j->contains("profiles") || !(*j)["profiles"].is_object()) {
-    return Status{StatusCode::kInvalidArgument,
-                  fmt::format("{}: expected a profiles object", path)};
+    return make_error(ErrorCode::kParse, fmt::format("{}: expected a profiles object", path));
   }
   std::map<std::string, FirmwareProfile> out;
   for (const auto& [name, p] : (*j)["profiles"].items()) {
@@ -120,9 +119,9 @@ Result<std::map<std::string, FirmwareProfile>> load_firmware_profiles(const std:
     fp.baud = get_or<int>(p, "baud", 115200);
     const std::string flow = get_or<std::string>(p, "flow", "stop-and-wait");
     if (flow != "window" && flow != "stop-and-wait" && flow != "auto") {
-      return Status{
-          StatusCode::kInvalidArgument,
-          fmt::format("{}: profile {}: flow must be window, stop-and-wait or auto", path, name)};
+      return make_error(
+          ErrorCode::kParse,
+          fmt::format("{}: profile {}: flow must be window, stop-and-wait or auto", path, name));
     }
     fp.flow = flow == "window" ? FlowMode::kWindow
               : flow == "auto" ? FlowMode::kAuto
@@ -133,8 +132,9 @@ Result<std::map<std::string, FirmwareProfile>> load_firmware_profiles(const std:
     fp.asks_resend = get_or<bool>(p, "asks_resend", true);
     fp.gcode = get_or<bool>(p, "gcode", true);
     if (fp.command_buffer < 1 || fp.rx_buffer_bytes < 16 || fp.baud <= 0) {
-      return Status{StatusCode::kInvalidArgument,
-                    fmt::format("{}: profile {}: buffers and baud must be positive", path, name)};
+      return make_error(
+          ErrorCode::kParse,
+          fmt::format("{}: profile {}: buffers and baud must be positive", path, name));
     }
     out[name] = fp;
   }

@@ -119,6 +119,35 @@ Temperatures parse_temperatures(std::string_view line) {
   return t;
 }
 
+Position parse_position(std::string_view line) {
+  Position p;
+  const std::size_t count = line.find("Count");
+  if (count != std::string_view::npos) line = line.substr(0, count);
+  for (std::size_t i = 0; i + 2 <= line.size(); ++i) {
+    const bool boundary = i == 0 || line[i - 1] == ' ';
+    if (!boundary || line[i + 1] != ':') continue;
+    std::optional<double>* axis = nullptr;
+    switch (line[i]) {
+      case 'X':
+        axis = &p.x_mm;
+        break;
+      case 'Y':
+        axis = &p.y_mm;
+        break;
+      case 'Z':
+        axis = &p.z_mm;
+        break;
+      case 'E':
+        axis = &p.e_mm;
+        break;
+      default:
+        break;
+    }
+    if (axis && !*axis) *axis = parse_double_at(line.substr(i + 2));
+  }
+  return p;
+}
+
 Reply parse_reply(std::string_view line) {
   while (!line.empty() && (line.back() == '\r' || line.back() == '\n' || line.back() == ' ')) {
     line.remove_suffix(1);
@@ -167,14 +196,19 @@ Reply parse_reply(std::string_view line) {
     reply.kind = ReplyKind::kError;
     if (contains_nocase(s, "checksum mismatch")) {
       reply.error = ErrorKind::kChecksum;
-    } else if (contains_nocase(s, "Line Number is not Last Line Number")) {
+    } else if (contains_nocase(s, "Line Number is not Last Line Number") ||
+               contains_nocase(s, "expected line")) {
       reply.error = ErrorKind::kLineNumber;
-    } else if (contains_nocase(s, "No Checksum with line number")) {
+    } else if (contains_nocase(s, "No Checksum with line number") ||
+               contains_nocase(s, "Missing checksum")) {
       reply.error = ErrorKind::kNoChecksum;
     } else if (contains_nocase(s, "No Line Number with checksum")) {
       reply.error = ErrorKind::kNoLineNumber;
     } else {
       reply.error = ErrorKind::kOther;
+    }
+    if (const std::size_t at = s.rfind("Last Line:"); at != std::string_view::npos) {
+      if (auto n = parse_number_token(s.substr(at + 10))) reply.last_line = *n;
     }
     return reply;
   }
@@ -190,6 +224,7 @@ Reply parse_reply(std::string_view line) {
       std::size_t n = 0;
       while (n < rest.size() && rest[n] != ' ') ++n;
       reply.name = rest.substr(0, n);
+      reply.argument = skip_spaces(rest.substr(n));
       return reply;
     }
     reply.kind = ReplyKind::kEcho;

@@ -32,7 +32,8 @@ std::string errno_text() { return std::strerror(errno); }
 Status configure_fd(int fd, int baud, bool hangup_on_close, bool is_pty) {
   struct termios2 tio {};
   if (ioctl(fd, TCGETS2, &tio) != 0) {
-    return {StatusCode::kDevice, fmt::format("cannot read the port settings: {}", errno_text())};
+    return make_error(ErrorCode::kDevice,
+                      fmt::format("cannot read the port settings: {}", errno_text()));
   }
   tio.c_iflag &= ~static_cast<tcflag_t>(IGNBRK | BRKINT | PARMRK | ISTRIP | INLCR | IGNCR | ICRNL |
                                         IXON | IXOFF | IXANY);
@@ -54,20 +55,23 @@ Status configure_fd(int fd, int baud, bool hangup_on_close, bool is_pty) {
   tio.c_cflag |= code;
   tio.c_ispeed = tio.c_ospeed = static_cast<speed_t>(baud);
   if (ioctl(fd, TCSETS2, &tio) != 0 && !is_pty) {
-    return {StatusCode::kDevice, fmt::format("cannot set {} baud: {}", baud, errno_text())};
+    return make_error(ErrorCode::kDevice,
+                      fmt::format("cannot set {} baud: {}", baud, errno_text()));
   }
-  return {};
+  return ok_status();
 }
 
 Status lock_fd(int fd, const std::string& path) {
   if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
-    return {StatusCode::kDevice,
-            fmt::format("{} is in use by another program (locked); close it there first", path)};
+    return make_error(
+        ErrorCode::kDevice,
+        fmt::format("{} is in use by another program (locked); close it there first", path));
   }
   if (ioctl(fd, TIOCEXCL) != 0) {
-    return {StatusCode::kDevice, fmt::format("cannot open {} exclusively: {}", path, errno_text())};
+    return make_error(ErrorCode::kDevice,
+                      fmt::format("cannot open {} exclusively: {}", path, errno_text()));
   }
-  return {};
+  return ok_status();
 }
 
 Result<std::size_t> poll_read(int fd, char* buffer, std::size_t capacity, int timeout_ms,
@@ -76,15 +80,15 @@ Result<std::size_t> poll_read(int fd, char* buffer, std::size_t capacity, int ti
   const int n = ::poll(&p, 1, timeout_ms);
   if (n < 0) {
     if (errno == EINTR) return std::size_t{0};
-    return Status{StatusCode::kDevice, fmt::format("{}: poll failed: {}", path, errno_text())};
+    return make_error(ErrorCode::kDevice, fmt::format("{}: poll failed: {}", path, errno_text()));
   }
   if (n == 0) return std::size_t{0};
   const ssize_t got = ::read(fd, buffer, capacity);
   if (got > 0) return static_cast<std::size_t>(got);
   if (got < 0 && (errno == EAGAIN || errno == EINTR)) return std::size_t{0};
-  return Status{StatusCode::kDevice,
-                fmt::format("{} closed or unplugged{}", path,
-                            got < 0 ? std::string(": ") + errno_text() : std::string())};
+  return make_error(ErrorCode::kDevice,
+                    fmt::format("{} closed or unplugged{}", path,
+                                got < 0 ? std::string(": ") + errno_text() : std::string()));
 }
 
 Status write_all(int fd, std::string_view bytes, int timeout_ms, const std::string& path) {
@@ -95,19 +99,20 @@ Status write_all(int fd, std::string_view bytes, int timeout_ms, const std::stri
       continue;
     }
     if (n < 0 && errno != EAGAIN && errno != EINTR) {
-      return {StatusCode::kDevice, fmt::format("{}: write failed: {}", path, errno_text())};
+      return make_error(ErrorCode::kDevice,
+                        fmt::format("{}: write failed: {}", path, errno_text()));
     }
     pollfd p{fd, POLLOUT, 0};
     const int r = ::poll(&p, 1, timeout_ms);
-    if (r == 0) return {StatusCode::kTimeout, fmt::format("{}: write timed out", path)};
+    if (r == 0) return make_error(ErrorCode::kTimeout, fmt::format("{}: write timed out", path));
     if (r < 0 && errno != EINTR) {
-      return {StatusCode::kDevice, fmt::format("{}: poll failed: {}", path, errno_text())};
+      return make_error(ErrorCode::kDevice, fmt::format("{}: poll failed: {}", path, errno_text()));
     }
     if (p.revents & (POLLERR | POLLHUP)) {
-      return {StatusCode::kDevice, fmt::format("{} closed or unplugged", path)};
+      return make_error(ErrorCode::kDevice, fmt::format("{} closed or unplugged", path));
     }
   }
-  return {};
+  return ok_status();
 }
 
 class TermiosPort final : public SerialPort {
@@ -160,13 +165,13 @@ Result<std::unique_ptr<SerialPort>> open_termios(const std::string& path,
                                                  const PortOptions& options) {
   const int fd = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) {
-    return Status{StatusCode::kDevice, fmt::format("cannot open {}: {}", path, errno_text())};
+    return make_error(ErrorCode::kDevice, fmt::format("cannot open {}: {}", path, errno_text()));
   }
   if (options.exclusive) {
     Status s = lock_fd(fd, path);
     if (!s.ok()) {
       ::close(fd);
-      return s;
+      return s.error();
     }
   }
   const bool is_pty = path.rfind("/dev/pts/", 0) == 0 || path.rfind("/tmp/", 0) == 0;
@@ -174,7 +179,7 @@ Result<std::unique_ptr<SerialPort>> open_termios(const std::string& path,
   if (!s.ok()) {
     ioctl(fd, TIOCNXCL);
     ::close(fd);
-    return s;
+    return s.error();
   }
   return std::unique_ptr<SerialPort>(new TermiosPort(path, fd));
 }
@@ -183,22 +188,23 @@ Result<std::unique_ptr<SerialPort>> open_libserialport(const std::string& path,
                                                        const PortOptions& options) {
   sp_port* port = nullptr;
   if (sp_get_port_by_name(path.c_str(), &port) != SP_OK) {
-    return Status{StatusCode::kDevice,
-                  fmt::format("{}: not a serial port libserialport knows", path)};
+    return make_error(ErrorCode::kDevice,
+                      fmt::format("{}: not a serial port libserialport knows", path));
   }
   if (sp_open(port, SP_MODE_READ_WRITE) != SP_OK) {
     char* msg = sp_last_error_message();
-    Status s{StatusCode::kDevice, fmt::format("cannot open {}: {}", path, msg ? msg : "?")};
+    Error e =
+        make_error(ErrorCode::kDevice, fmt::format("cannot open {}: {}", path, msg ? msg : "?"));
     sp_free_error_message(msg);
     sp_free_port(port);
-    return s;
+    return e;
   }
   int fd = -1;
   sp_get_port_handle(port, &fd);
-  auto fail = [&](Status s) -> Result<std::unique_ptr<SerialPort>> {
+  auto fail = [&](const Status& s) -> Result<std::unique_ptr<SerialPort>> {
     sp_close(port);
     sp_free_port(port);
-    return s;
+    return s.error();
   };
   if (options.exclusive) {
     Status s = lock_fd(fd, path);
@@ -234,7 +240,7 @@ Result<std::unique_ptr<SerialPort>> open_serial_port(const std::string& path,
                                                      const PortOptions& options,
                                                      PortBackend backend) {
   if (options.baud <= 0)
-    return Status{StatusCode::kInvalidArgument, "the baud rate must be positive"};
+    return make_error(ErrorCode::kInvalidArgument, "the baud rate must be positive");
   if (backend == PortBackend::kAuto) {
     // libserialport 0.1.1 refuses pseudo-terminals (no /sys/class/tty entry): ask it first.
     sp_port* probe = nullptr;

@@ -19,9 +19,9 @@ ConversationLog::~ConversationLog() {
 
 Status ConversationLog::open(const std::string& path) {
   file_ = std::fopen(path.c_str(), "w");
-  if (!file_) return {StatusCode::kIo, fmt::format("cannot write the log {}", path)};
+  if (!file_) return make_error(ErrorCode::kIo, fmt::format("cannot write the log {}", path));
   start_ = monotonic_ms();
-  return {};
+  return ok_status();
 }
 
 void ConversationLog::write_lines(char direction, std::string& partial, std::string_view bytes,
@@ -57,10 +57,10 @@ void ConversationLog::note(std::string_view text, TimeMs now) {
 
 Status Streamer::flush() {
   std::string out = protocol_.take_output();
-  if (out.empty()) return {};
+  if (out.empty()) return ok_status();
   if (log_) log_->sent(out, monotonic_ms());
   Status s = port_.write(out);
-  if (!s.ok()) protocol_.disconnected(s.message());
+  if (!s.ok()) protocol_.disconnected(s.error().message);
   return s;
 }
 
@@ -74,8 +74,8 @@ Status Streamer::step(int max_wait_ms, const std::function<void(const Event&)>& 
     auto got = port_.read(buf, sizeof buf, static_cast<int>(wait));
     now = monotonic_ms();
     if (!got.ok()) {
-      s = got.status();
-      protocol_.disconnected(s.message());
+      s = got.error();
+      protocol_.disconnected(s.error().message);
     } else if (*got > 0) {
       const std::string_view bytes(buf, *got);
       if (log_) log_->received(bytes, now);
@@ -100,11 +100,12 @@ Status Streamer::handshake(TimeMs timeout_ms, const std::function<void(const Eve
     Status s = step(50, on_event);
     if (!s.ok()) return s;
     if (monotonic_ms() > end) {
-      return {StatusCode::kTimeout, "the printer did not answer the handshake (M110, M115)"};
+      return make_error(ErrorCode::kTimeout,
+                        "the printer did not answer the handshake (M110, M115)");
     }
   }
   if (protocol_.state() != ProtocolState::kReady) return protocol_.failure();
-  return {};
+  return ok_status();
 }
 
 Status Streamer::run_job(std::vector<std::string> commands,
@@ -113,7 +114,7 @@ Status Streamer::run_job(std::vector<std::string> commands,
   Status s = protocol_.start_job(std::move(commands), monotonic_ms());
   if (!s.ok()) return s;
   bool finished = false;
-  Status result;
+  Status result = ok_status();
   auto handler = [&](const Event& e) {
     if (on_event) on_event(e);
     switch (e.kind) {

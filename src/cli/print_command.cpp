@@ -163,8 +163,8 @@ int run_print(const PrintArgs& args) {
 
   auto loaded = pr::load_job(args.file);
   if (!loaded.ok()) {
-    term.error(to_error(loaded.status()), "fix or re-slice the file");
-    return exit_code_for(loaded.status());
+    term.error(loaded.error(), "fix or re-slice the file");
+    return exit_code_for(loaded.error().code);
   }
   pr::Job job = std::move(loaded).value();
   const std::int64_t original_size = static_cast<std::int64_t>(job.commands.size());
@@ -186,7 +186,7 @@ int run_print(const PrintArgs& args) {
     }
     auto resumed = pr::resume_from_layer(job, *args.resume_layer, stopped_z);
     if (!resumed.ok()) {
-      term.error(to_error(resumed.status(), args.file));
+      term.error(placed(resumed.error(), args.file));
       return kExitUsage;
     }
     if (record.ok() && resumed->skipped > record->acknowledged) {
@@ -217,7 +217,7 @@ int run_print(const PrintArgs& args) {
       auto found = args.wait ? pr::wait_for_printer(*table, args.timeout_s * 4)
                              : pr::wait_for_printer(*table, 0);
       if (!found.ok()) {
-        term.error(to_error(found.status()), "plug the printer in, or pass --port");
+        term.error(found.error(), "plug the printer in, or pass --port");
         return kExitDevice;
       }
       port_path = found->path;
@@ -231,7 +231,7 @@ int run_print(const PrintArgs& args) {
       }
     }
   } else if (port_path.empty()) {
-    term.error(to_error(table.status()), "pass --port");
+    term.error(table.error(), "pass --port");
     return kExitUsage;
   }
 
@@ -260,7 +260,7 @@ int run_print(const PrintArgs& args) {
   auto port =
       pr::open_serial_port(port_path, {.baud = baud, .hangup_on_close = args.reset_on_close});
   if (!port.ok()) {
-    term.error(to_error(port.status(), port_path),
+    term.error(placed(port.error(), port_path),
                "check the path, that no other program (OctoPrint, a slicer) holds it, and that "
                "you are in the dialout group");
     return kExitDevice;
@@ -268,7 +268,7 @@ int run_print(const PrintArgs& args) {
   pr::ConversationLog log;
   if (!args.log.empty()) {
     if (auto s = log.open(args.log); !s.ok()) {
-      term.error(to_error(s));
+      term.error(s.error());
       return kExitOutput;
     }
   }
@@ -294,8 +294,9 @@ int run_print(const PrintArgs& args) {
 
   term.info(fmt::format("connecting to {} at {} baud ({})", port_path, baud, (*port)->backend()));
   if (auto s = streamer.handshake(30000, on_event); !s.ok()) {
-    term.error(to_error(s, port_path), "check the baud rate (115200 or 250000) and the cable");
-    return exit_code_for(s);
+    term.error(placed(s.error(), port_path),
+               "check the baud rate (115200 or 250000) and the cable");
+    return exit_code_for(s.error().code);
   }
   term.info(fmt::format(
       "connected: {} ({})",
@@ -304,7 +305,7 @@ int run_print(const PrintArgs& args) {
 
   pr::JournalWriter journal;
   if (auto s = journal.open(journal_path, args.file, original_size); !s.ok()) {
-    term.warning(s.message() + "; the job cannot be resumed after a crash");
+    term.warning(s.error().message + "; the job cannot be resumed after a crash");
   }
   // Journal indices are the original file's, so a resumed job's journal resumes too.
   auto original_index = [&](std::int64_t acked) {
@@ -372,7 +373,7 @@ int run_print(const PrintArgs& args) {
     progress.draw(protocol.job_acked(), protocol.temperatures());
   };
 
-  pr::Status result = streamer.run_job(job.commands, on_event, poll);
+  Status result = streamer.run_job(job.commands, on_event, poll);
   std::signal(SIGINT, SIG_DFL);
   write_journal(protocol.job_acked());
   progress.draw(protocol.job_acked(), protocol.temperatures(), true);
@@ -385,20 +386,20 @@ int run_print(const PrintArgs& args) {
     term.info("done");
     return kExitOk;
   }
-  journal.end(result.code() == pr::StatusCode::kCancelled ? "cancelled" : "failed",
-              result.message());
-  if (result.code() == pr::StatusCode::kCancelled) {
-    term.error(to_error(result));
+  journal.end(result.error().code == ErrorCode::kCancelled ? "cancelled" : "failed",
+              result.error().message);
+  if (result.error().code == ErrorCode::kCancelled) {
+    term.error(result.error());
     return kExitCancelled;
   }
   const std::int64_t acked = original_index(protocol.job_acked());
   const int layer = (args.resume_layer ? *args.resume_layer : 0) +
                     pr::layer_of(job, std::max<std::int64_t>(0, protocol.job_acked() - 1));
-  term.error(to_error(result, port_path),
+  term.error(placed(result.error(), port_path),
              fmt::format("{} of {} lines were acknowledged (layer {}); after fixing the cause, "
                          "resume with: rolypoly print {} --port {} --resume-from-layer {}",
                          acked, original_size, layer, args.file, port_path, layer));
-  return exit_code_for(result);
+  return exit_code_for(result.error().code);
 }
 
 }  // namespace

@@ -32,7 +32,7 @@ int run_printers(const PrintersArgs& args) {
   const std::string table_path = usb_ids_path(args.profiles).string();
   auto table = printer::UsbIdTable::load(table_path);
   if (!table.ok()) {
-    term.error(to_error(table.status(), table_path), "pass --profiles with the profiles folder");
+    term.error(placed(table.error(), table_path), "pass --profiles with the profiles folder");
     return kExitInput;
   }
   if (args.wait) {
@@ -40,13 +40,13 @@ int run_printers(const PrintersArgs& args) {
         fmt::format("waiting up to {} s for a known printer to be plugged in...", args.timeout_s));
     auto found = printer::wait_for_printer(*table, args.timeout_s);
     if (!found.ok()) {
-      term.error(to_error(found.status()));
+      term.error(found.error());
       return kExitDevice;
     }
   }
   auto ports = printer::list_ports(*table);
   if (!ports.ok()) {
-    term.error(to_error(ports.status()));
+    term.error(ports.error());
     return kExitDevice;
   }
   auto usb = printer::list_usb_matches(*table);

@@ -17,6 +17,7 @@
 namespace {
 
 using namespace rolypoly::printer;
+using rolypoly::Status;
 
 // Short extrusion segments, like a sliced curved wall: the case where hosts stutter.
 const std::vector<std::string>& segments() {
@@ -53,7 +54,7 @@ void BM_Stream(benchmark::State& state) {
     }
     auto port = open_serial_port(emulator.port_path(), {.baud = baud}, PortBackend::kTermios);
     if (!port.ok()) {
-      state.SkipWithError(port.status().message().c_str());
+      state.SkipWithError(port.error().describe().c_str());
       return;
     }
     ProtocolConfig pc;
@@ -70,7 +71,7 @@ void BM_Stream(benchmark::State& state) {
     Status s = streamer.run_job(lines, {});
     const TimeMs end = monotonic_ms();
     if (!s.ok()) {
-      state.SkipWithError(s.message().c_str());
+      state.SkipWithError(s.error().message.c_str());
       return;
     }
     seconds += static_cast<double>(end - start) / 1000.0;

@@ -100,7 +100,7 @@ ProtocolConfig test_protocol() {
 }
 
 struct PrintRun {
-  Status status;
+  Status status = ok_status();
   std::vector<std::string> executed;  // host commands removed
   EmulatorCounts counts;
   Protocol::Counters protocol;
@@ -110,7 +110,7 @@ struct PrintRun {
 Status stream(Emulator& emulator, const ProtocolConfig& pc, const Job& job, PrintRun& run,
               JournalWriter* journal = nullptr) {
   auto port = open_serial_port(emulator.port_path(), {.baud = 115200}, PortBackend::kTermios);
-  if (!port.ok()) return port.status();
+  if (!port.ok()) return port.error();
   Protocol protocol(pc);
   Streamer streamer(**port, protocol);
   Status s = streamer.handshake(20000, {});
@@ -128,7 +128,7 @@ Status stream(Emulator& emulator, const ProtocolConfig& pc, const Job& job, Prin
   if (journal) {
     journal->ack(protocol.job_acked(), layer_of(job, protocol.job_acked()),
                  state_before(job, protocol.job_acked()).z);
-    journal->end(s.ok() ? "done" : "failed", s.message());
+    journal->end(s.ok() ? "done" : "failed", s.error().message);
   }
   return s;
 }
@@ -159,7 +159,7 @@ TEST(EmulatorEndToEnd, TestFileIsARealMultiThousandLineJob) {
 TEST(EmulatorEndToEnd, CleanWindowedRunExecutesTheFileExactly) {
   const Job& job = test_job();
   PrintRun run = print_with({}, test_protocol(), job);
-  ASSERT_TRUE(run.status.ok()) << run.status.message();
+  ASSERT_TRUE(run.status.ok()) << run.status.error().message;
   EXPECT_EQ(run.executed, job.commands);
   EXPECT_EQ(run.counts.rx_overflow_bytes, 0) << "the window overflowed the receive buffer";
   EXPECT_EQ(run.protocol.resends, 0);
@@ -170,7 +170,7 @@ TEST(EmulatorEndToEnd, CleanStopAndWaitRunExecutesTheFileExactly) {
   ProtocolConfig pc = test_protocol();
   pc.flow = FlowMode::kStopAndWait;
   PrintRun run = print_with({}, pc, job);
-  ASSERT_TRUE(run.status.ok()) << run.status.message();
+  ASSERT_TRUE(run.status.ok()) << run.status.error().message;
   EXPECT_EQ(run.executed, job.commands);
 }
 
@@ -180,7 +180,7 @@ TEST(EmulatorEndToEnd, AdvancedOkRunExecutesTheFileExactly) {
   ec.advanced_ok = true;
   ec.command_buffer = 8;
   PrintRun run = print_with(ec, test_protocol(), job);
-  ASSERT_TRUE(run.status.ok()) << run.status.message();
+  ASSERT_TRUE(run.status.ok()) << run.status.error().message;
   EXPECT_EQ(run.executed, job.commands);
   EXPECT_EQ(run.counts.rx_overflow_bytes, 0);
 }
@@ -205,7 +205,7 @@ TEST_P(EmulatorFaultClass, ExecutedSequenceEqualsTheFile) {
   pc.flow = fc.flow;
   pc.max_resend_episodes = 1000;  // keep the window: this test is about recovery
   PrintRun run = print_with(ec, pc, job);
-  ASSERT_TRUE(run.status.ok()) << run.status.message();
+  ASSERT_TRUE(run.status.ok()) << run.status.error().message;
   EXPECT_EQ(run.executed.size(), job.commands.size());
   EXPECT_TRUE(run.executed == job.commands) << "the executed sequence differs from the file";
   EXPECT_GE(run.counts.*fc.counter, fc.at_least) << "too few faults injected";
@@ -252,7 +252,7 @@ INSTANTIATE_TEST_SUITE_P(
 // A reset or an unplugged cable ends the job with a clear error; the journal then names the
 // layer, and resuming from it finishes the file exactly: the rest of the file after the
 // restore preamble, with nothing skipped.
-void check_interrupted_then_resumed(EmulatorFaults interrupt, StatusCode expected,
+void check_interrupted_then_resumed(EmulatorFaults interrupt, ErrorCode expected,
                                     bool same_emulator) {
   const Job& job = test_job();
   const std::string journal_path =
@@ -269,8 +269,8 @@ void check_interrupted_then_resumed(EmulatorFaults interrupt, StatusCode expecte
             .ok());
     Status s = stream(*first, test_protocol(), job, run, &journal);
     ASSERT_FALSE(s.ok());
-    EXPECT_EQ(s.code(), expected) << s.message();
-    EXPECT_FALSE(s.message().empty());
+    EXPECT_EQ(s.error().code, expected) << s.error().message;
+    EXPECT_FALSE(s.error().message.empty());
   }
   const auto before = without_host_commands(first->executed());
   ASSERT_LE(before.size(), job.commands.size());
@@ -284,7 +284,7 @@ void check_interrupted_then_resumed(EmulatorFaults interrupt, StatusCode expecte
   EXPECT_GT(record->acknowledged, 0);
 
   auto resumed = resume_from_layer(job, record->layer, record->z_mm);
-  ASSERT_TRUE(resumed.ok()) << resumed.status().message();
+  ASSERT_TRUE(resumed.ok()) << resumed.error().describe();
   EXPECT_LE(resumed->skipped, static_cast<std::int64_t>(before.size())) << "a line was skipped";
 
   std::unique_ptr<Emulator> second_owner;
@@ -298,7 +298,7 @@ void check_interrupted_then_resumed(EmulatorFaults interrupt, StatusCode expecte
   const std::size_t already = second->executed().size();
   PrintRun again;
   Status s = stream(*second, test_protocol(), resumed->job, again);
-  ASSERT_TRUE(s.ok()) << s.message();
+  ASSERT_TRUE(s.ok()) << s.error().message;
   second->stop();
   auto all = second->executed();
   const auto after = without_host_commands(
@@ -314,13 +314,13 @@ void check_interrupted_then_resumed(EmulatorFaults interrupt, StatusCode expecte
 TEST(EmulatorEndToEnd, ResetEndsWithAClearErrorAndTheJournalResumes) {
   EmulatorFaults f;
   f.reset_after = 1700;
-  check_interrupted_then_resumed(f, StatusCode::kProtocol, true);
+  check_interrupted_then_resumed(f, ErrorCode::kProtocol, true);
 }
 
 TEST(EmulatorEndToEnd, DisconnectEndsWithAClearErrorAndTheJournalResumes) {
   EmulatorFaults f;
   f.disconnect_after = 2300;
-  check_interrupted_then_resumed(f, StatusCode::kDevice, false);
+  check_interrupted_then_resumed(f, ErrorCode::kDevice, false);
 }
 
 TEST(EmulatorEndToEnd, FatalErrorHaltsTheJob) {
@@ -329,8 +329,9 @@ TEST(EmulatorEndToEnd, FatalErrorHaltsTheJob) {
   ec.faults.fatal_after = 500;
   PrintRun run = print_with(ec, test_protocol(), job);
   ASSERT_FALSE(run.status.ok());
-  EXPECT_EQ(run.status.code(), StatusCode::kProtocol);
-  EXPECT_NE(run.status.message().find("halted"), std::string::npos) << run.status.message();
+  EXPECT_EQ(run.status.error().code, ErrorCode::kProtocol);
+  EXPECT_NE(run.status.error().message.find("halted"), std::string::npos)
+      << run.status.error().message;
   EXPECT_LE(run.executed.size(), 500u);
 }
 
@@ -338,10 +339,10 @@ TEST(SerialPortTermios, OpensExclusively) {
   Emulator emulator;
   ASSERT_TRUE(emulator.start().ok());
   auto a = open_serial_port(emulator.port_path(), {}, PortBackend::kTermios);
-  ASSERT_TRUE(a.ok()) << a.status().message();
+  ASSERT_TRUE(a.ok()) << a.error().describe();
   auto b = open_serial_port(emulator.port_path(), {}, PortBackend::kTermios);
   EXPECT_FALSE(b.ok());
-  a = Status{StatusCode::kDevice, "closed"};
+  a = make_error(ErrorCode::kDevice, "closed");
   auto c = open_serial_port(emulator.port_path(), {}, PortBackend::kTermios);
   EXPECT_TRUE(c.ok()) << "closing must release the port";
 }
@@ -350,7 +351,7 @@ TEST(SerialPortTermios, AutoBackendTakesPseudoTerminals) {
   Emulator emulator;
   ASSERT_TRUE(emulator.start().ok());
   auto a = open_serial_port(emulator.port_path(), {.baud = 250000});
-  ASSERT_TRUE(a.ok()) << a.status().message();
+  ASSERT_TRUE(a.ok()) << a.error().describe();
   EXPECT_STREQ((*a)->backend(), "termios");
 }
 

@@ -119,10 +119,10 @@ TEST(PrinterReply, RandomBytesNeverCrash) {
 // there belong to the slicer side and are loaded by its tests).
 TEST(PrinterProfiles, UsbIdsAndFirmwareProfilesLoad) {
   auto t = UsbIdTable::load((kProfiles / "usb_ids.json").string());
-  ASSERT_TRUE(t.ok()) << t.status().message();
+  ASSERT_TRUE(t.ok()) << t.error().describe();
   EXPECT_GE(t->devices().size(), 25u);
   auto p = load_firmware_profiles((kProfiles / "firmware.json").string());
-  ASSERT_TRUE(p.ok()) << p.status().message();
+  ASSERT_TRUE(p.ok()) << p.error().describe();
   EXPECT_TRUE(p->count("marlin") && p->count("unknown"));
 }
 
@@ -169,8 +169,8 @@ TEST(PrinterJob, ReadsLayersEstimateAndStripsComments) {
 TEST(PrinterJob, AnUnsendableLineIsAnErrorWithItsLineNumber) {
   auto job = parse_job("G28\nM117 " + std::string(100, 'x') + "\n", "toy.gcode");
   ASSERT_FALSE(job.ok());
-  EXPECT_NE(job.status().message().find("toy.gcode:2"), std::string::npos)
-      << job.status().message();
+  EXPECT_NE(job.error().describe().find("toy.gcode:2"), std::string::npos)
+      << job.error().describe();
 }
 
 TEST(PrinterJob, ResumeRestoresTemperaturesModesAndPosition) {
@@ -190,6 +190,47 @@ TEST(PrinterJob, ResumeRestoresTemperaturesModesAndPosition) {
             (std::vector<std::string>{"G1 Z0.4", "G1 X30 Y40 E1"}));
   EXPECT_EQ(r->skipped, 9);
   EXPECT_FALSE(resume_from_layer(*job, 5).ok());
+}
+
+// Resume from the first unacknowledged command: the expected state is worked out by hand
+// from the file (position and E after "G1 X15 Y20 E2.0"), not by the code under test.
+TEST(PrinterJob, ResumeFromACommandRestoresItsPositionAndExtrusionExactly) {
+  auto job = parse_job(
+      "M140 S60\nM104 S215\nG28\nG90\nM82\nG92 E0\n;LAYER_CHANGE\n;Z:0.2\nG1 Z0.2 F600\n"
+      "G1 X10 Y20 E1.5 F1200\nG1 X15 Y20 E2.0\nG1 X15 Y25 E2.25\nG1 X10 Y25 E2.75\n");
+  ASSERT_TRUE(job.ok());
+  ASSERT_EQ(job->commands[9], "G1 X15 Y25 E2.25");
+  auto r = resume_from_command(*job, 9);
+  ASSERT_TRUE(r.ok()) << r.error().describe();
+  const auto& c = r->job.commands;
+  const std::vector<std::string> preamble(c.begin(), c.begin() + static_cast<long>(r->preamble));
+  EXPECT_EQ(preamble, (std::vector<std::string>{
+                          "M140 S60", "M104 S215", "M190 S60", "M109 S215", "G92 Z0.200", "G91",
+                          "G1 Z2 F600", "G90", "G28 X Y", "M82", "G92 E2.000", "M107",
+                          "G1 X15.000 Y20.000 F7800", "G1 Z0.200 F600", "G1 F1200"}));
+  EXPECT_EQ(std::vector<std::string>(c.begin() + static_cast<long>(r->preamble), c.end()),
+            (std::vector<std::string>{"G1 X15 Y25 E2.25", "G1 X10 Y25 E2.75"}));
+  EXPECT_EQ(r->skipped, 9) << "nothing re-run, nothing skipped";
+  ASSERT_EQ(r->job.layers.size(), 1u);
+  EXPECT_EQ(r->job.layers[0].first_command, static_cast<std::int64_t>(r->preamble));
+  EXPECT_FALSE(resume_from_command(*job, 13).ok());
+  EXPECT_FALSE(resume_from_command(*job, -1).ok());
+}
+
+TEST(PrinterJob, APauseKeepsTheCommentThatSaysWhatItIsFor) {
+  // The block `rolypoly design --weight-pocket` puts in (src/gcode/pause_insert.cpp).
+  auto job = parse_job(
+      "G1 X1\n; rolypoly: pause to insert the weight (12.7 mm steel ball, 8.42 g) into the "
+      "base's cavity\nM117 Insert weight\nM0\n; rolypoly: end of pause\nG1 X2\nM600\n");
+  ASSERT_TRUE(job.ok());
+  ASSERT_EQ(job->commands[2], "M0");
+  ASSERT_EQ(job->pause_notes.count(2), 1u);
+  EXPECT_NE(job->pause_notes.at(2).find("insert the weight (12.7 mm steel ball, 8.42 g)"),
+            std::string::npos)
+      << job->pause_notes.at(2);
+  EXPECT_EQ(job->pause_notes.count(4), 0u) << "a pause with no comment before it has no note";
+  EXPECT_FALSE(job->has_progress_commands);
+  EXPECT_TRUE(parse_job("M73 P0 R10\nG1 X1\n")->has_progress_commands);
 }
 
 TEST(PrinterJournal, RoundTripsAndSurvivesATornLastLine) {

@@ -1,10 +1,12 @@
 // Replays a scripted printer conversation against the protocol engine. Script lines:
 //   # comment                       config key=value ...        @ <ms>   (set the clock, tick)
-//   ! connect | job A | B | C | cancel | pause | resume | estop | send CMD | disconnect
+//   ! connect | job A | B | C | cancel | pause | resume | estop | send CMD | query CMD |
+//     answer N | disconnect
 //   ! handshake [firmware name]     (connect, M110, M115 answered by that firmware)
 //   > N5 G1 X1     the host sent this line next (framed with its checksum unless it holds *)
 //   < ok           the printer says this
 //   ? kind [text]  an event of that kind follows (others are skipped); text must be contained
+//                  in its text, number and (kPrompt, kQueryDone) its lines joined by '|'
 //   = state        the engine is in this state;  = acked N   N job lines are acknowledged
 // Strict: everything the host sends must be expected by a `>` line before the next step.
 
@@ -101,6 +103,14 @@ void apply_config(ProtocolConfig& c, const std::string& key, const std::string& 
     c.handshake_retry_ms = to_long(value);
   } else if (key == "handshake_attempts") {
     c.handshake_attempts = static_cast<int>(to_long(value));
+  } else if (key == "quiet") {
+    c.connect_quiet_ms = to_long(value);
+  } else if (key == "drain_max") {
+    c.connect_drain_max_ms = to_long(value);
+  } else if (key == "grace") {
+    c.error_grace_ms = to_long(value);
+  } else if (key == "resyncs") {
+    c.max_resyncs = static_cast<int>(to_long(value));
   }
 }
 
@@ -198,7 +208,7 @@ class Replay {
       std::vector<std::string> commands;
       for (const auto& c : split(rest, '|')) commands.push_back(strip_comment(c));
       Status s = p.start_job(std::move(commands), now_);
-      if (!s.ok()) return fail("start_job failed: " + s.message());
+      if (!s.ok()) return fail("start_job failed: " + s.error().message);
     } else if (verb == "cancel") {
       p.cancel(now_);
     } else if (verb == "pause") {
@@ -209,6 +219,10 @@ class Replay {
       p.emergency_stop(now_);
     } else if (verb == "send") {
       p.send_command(rest, now_);
+    } else if (verb == "query") {
+      p.query(rest, now_);
+    } else if (verb == "answer") {
+      p.answer_prompt(static_cast<int>(to_long(rest)), now_);
     } else if (verb == "disconnect") {
       p.disconnected(rest);
     } else {
@@ -226,10 +240,11 @@ class Replay {
       Event e = std::move(events_.front());
       events_.erase(events_.begin());
       if (kind != to_string(e.kind)) continue;
-      const std::string full =
+      std::string full =
           e.text + " " + std::to_string(e.number) + " " +
-          (e.kind == EventKind::kFailed ? std::string(to_string(engine().failure().code()))
+          (e.kind == EventKind::kFailed ? std::string(to_string(engine().failure().error().code))
                                         : std::string());
+      for (const std::string& l : e.lines) full += "|" + l;
       if (!text.empty() && full.find(text) == std::string::npos) {
         return fail("event " + kind + " was '" + full + "', expected it to hold '" + text + "'");
       }
@@ -284,6 +299,7 @@ class Replay {
   ProtocolConfig config_ = [] {
     ProtocolConfig c;
     c.temperature_interval_s = 0;  // scripts poll temperatures only when they say so
+    c.connect_quiet_ms = 0;        // and read a banner before M110 only when they say so
     return c;
   }();
   std::unique_ptr<Protocol> protocol_;

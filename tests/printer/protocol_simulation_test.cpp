@@ -95,7 +95,7 @@ SimResult simulate(const EmulatorConfig& ec, const ProtocolConfig& pc,
     if (!started && host.state() == ProtocolState::kReady) {
       started = true;
       Status s = host.start_job(job, t);
-      if (!s.ok()) r.failure = s.message();
+      if (!s.ok()) r.failure = s.error().message;
     }
     if (!r.failure.empty()) break;
     if (r.done && grace_end < 0) grace_end = t + 10000;  // let the queue run out

@@ -4,12 +4,13 @@
 // resume it from a layer (temperatures, modes, fan and position restored).
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include "printer/status.h"
+#include "core/result.h"
 
 namespace rolypoly::printer {
 
@@ -20,9 +21,13 @@ struct Layer {
 
 struct Job {
   std::vector<std::string> commands;
-  std::vector<long> source_lines;     // 1-based line in the file of each command
-  std::vector<Layer> layers;          // from ;LAYER_CHANGE / ;LAYER: markers, else Z moves
-  std::optional<double> estimated_s;  // "; estimated printing time", ";TIME:"
+  std::vector<long> source_lines;      // 1-based line in the file of each command
+  std::vector<Layer> layers;           // from ;LAYER_CHANGE / ;LAYER: markers, else Z moves
+  std::optional<double> estimated_s;   // "; estimated printing time", ";TIME:"
+  bool has_progress_commands = false;  // the file sets the display's progress itself (M73)
+  // What a pause (M0, M1, M25, M125, M226, M600, M601) is for, from the comment before it:
+  // "; rolypoly: pause to insert the weight (12.7 mm steel ball, 8.42 g) ...". By command.
+  std::map<std::int64_t, std::string> pause_notes;
 };
 
 // Never throws; an unsendable line (too long framed, non-ASCII, '*') is an error naming
@@ -37,6 +42,8 @@ struct JobState {
   double x = 0, y = 0, z = 0, e = 0, feed = 1500;
 };
 JobState state_before(const Job& job, std::int64_t index);
+// Moves `state` from before command `from` to before command `to` (from <= to).
+void apply_commands(const Job& job, std::int64_t from, std::int64_t to, JobState& state);
 
 // A job that resumes at `layer` (0-based): heat up, restore the Z the printer stopped at
 // (`stopped_z_mm`, from the journal; the layer's Z when unknown), lift, home X and Y only,
@@ -50,6 +57,11 @@ struct ResumedJob {
 };
 Result<ResumedJob> resume_from_layer(const Job& job, int layer,
                                      std::optional<double> stopped_z_mm = std::nullopt);
+// The same from command `index` (0-based), the first one the printer had not acknowledged:
+// the nozzle goes back to where the command before it left it, with the extrusion state
+// of that moment, and the file goes on from `index` — nothing re-run, nothing skipped.
+Result<ResumedJob> resume_from_command(const Job& job, std::int64_t index,
+                                       std::optional<double> stopped_z_mm = std::nullopt);
 
 // The layer holding command `index` (0 before the first layer marker).
 int layer_of(const Job& job, std::int64_t index);

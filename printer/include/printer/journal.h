@@ -12,7 +12,7 @@
 #include <optional>
 #include <string>
 
-#include "printer/status.h"
+#include "core/result.h"
 
 namespace rolypoly::printer {
 

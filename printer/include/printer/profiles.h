@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "core/result.h"
 #include "printer/protocol.h"
-#include "printer/status.h"
 
 namespace rolypoly::printer {
 

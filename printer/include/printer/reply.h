@@ -38,14 +38,24 @@ struct Reply {
   int planner_free = -1;  // ADVANCED_OK P
   int buffer_free = -1;   // ADVANCED_OK B
   ErrorKind error = ErrorKind::kNone;
+  long last_line = -1;  // kError: the "Last Line: <n>" the firmware names, else -1
   Temperatures temperatures;
-  std::string_view name;  // kAction: "pause"; kCapability: "AUTOREPORT_TEMP"; kFirmware: name
-  bool flag = false;      // kCapability: enabled
+  std::string_view name;      // kAction: "pause"; kCapability: "AUTOREPORT_TEMP"; kFirmware: name
+  std::string_view argument;  // kAction: what follows the name ("prompt_begin M0 Stop")
+  bool flag = false;          // kCapability: enabled
 };
 
 Reply parse_reply(std::string_view line);
 
 // Reads " T:210.1 /210.0 B:60.2 /60.0 @:0" anywhere in a line; empty when none.
 Temperatures parse_temperatures(std::string_view line);
+
+// M114's answer, "X:10.00 Y:20.00 Z:0.30 E:1.23 Count X:800 Y:1600 Z:120": the axes before
+// "Count" (the stepper counts after it are not millimetres). Empty when the line has none.
+struct Position {
+  std::optional<double> x_mm, y_mm, z_mm, e_mm;
+  bool any() const { return x_mm || y_mm || z_mm || e_mm; }
+};
+Position parse_position(std::string_view line);
 
 }  // namespace rolypoly::printer

@@ -9,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-#include "printer/status.h"
+#include "core/result.h"
 
 namespace rolypoly::printer {
 

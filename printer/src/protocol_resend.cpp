@@ -1,0 +1,148 @@
+// Resend requests and re-synchronisation (PROTOCOL.md, "Resends").
+#include <fmt/format.h>
+
+#include "printer/protocol.h"
+
+namespace rolypoly::printer {
+namespace {
+
+constexpr std::int64_t kEpisodeSpan = 1000;  // lines over which resend episodes are counted
+
+}  // namespace
+
+void Protocol::handle_resend(long number, TimeMs now) {
+  ++counters_.resends;
+  const long front = history_.empty() ? next_number_ : history_.front().number;
+  if (number < front) {
+    fail(ErrorCode::kProtocol,
+         fmt::format("the printer asked for line {}, acknowledged long ago; its numbering is lost",
+                     number));
+    return;
+  }
+  if (number > next_number_) {
+    // No line of ours carries that number: the firmware's numbering is ahead of the host's
+    // (it counted a line it never ran, or lost its count). Every line we send would be
+    // refused, so renumber it to ours.
+    if (resync_number_ >= 0) {
+      // Lines that reached the firmware before our M110 repeat the request: echoes.
+      ++counters_.stale_resends_ignored;
+      emit({EventKind::kResend, "stale, ignored (re-synchronising)", number});
+      return;
+    }
+    resync(number, now);
+    return;
+  }
+  // number == next_number_ is valid too: the firmware holds every line we sent and asks for
+  // the next one.
+  const auto pos = static_cast<std::size_t>(number - front);
+  const bool checksum_error = pending_error_ == static_cast<int>(ErrorKind::kChecksum);
+  if (number == rewind_number_ && !stale_.empty() && !checksum_error) {
+    // Lines sent ahead before we rewound still reach the firmware and each one repeats the
+    // request: act on the first, ignore the echoes, or the resends feed themselves.
+    stale_.pop_front();
+    ++counters_.stale_resends_ignored;
+    emit({EventKind::kResend, "stale, ignored", number});
+    return;
+  }
+  // Echoes of a request ("Line Number is not Last Line Number+1") repeat it harmlessly: a
+  // resent duplicate is dropped by the firmware. Noise shows as checksum errors: those count
+  // in full, echoes a quarter.
+  const int weight = pending_error_ == static_cast<int>(ErrorKind::kLineNumber) ? 1 : 4;
+  resend_counts_[number] += weight;
+  const int count = resend_counts_[number] / 4;
+  if (resend_counts_[number] > 4 * config_.max_resends_per_line) {
+    fail(ErrorCode::kProtocol,
+         fmt::format("the printer asked for line {} {} times; check the cable, the baud rate "
+                     "and electrical noise",
+                     number, count));
+    return;
+  }
+  rewind_to(pos, number);
+  emit({EventKind::kResend, "resending", number});
+  count_episode();
+}
+
+void Protocol::rewind_to(std::size_t pos, long number) {
+  // The lines sent after the requested one was last sent are still on the wire or in the
+  // receive buffer: they take buffer space and may each echo the request. A request for a
+  // line past the cursor (the firmware took lines sent before an earlier rewind) counts
+  // every line sent after it.
+  stale_.clear();
+  const std::size_t sent_after_end = pos < cursor_ ? cursor_ : high_water_;
+  for (std::size_t i = pos + 1; i < sent_after_end && i < history_.size(); ++i) {
+    stale_.push_back(history_[i].framed.size());
+  }
+  recovering_ = true;
+  recover_pos_ = pos;
+  rewind_number_ = number;
+  if (pos < acked_) {
+    acked_ = pos;
+    job_acked_ = 0;
+    for (std::size_t i = 0; i < acked_; ++i) {
+      if (history_[i].job_index >= 0) job_acked_ = history_[i].job_index + 1;
+    }
+  }
+  // Backwards: resend from the requested line. Forwards: the firmware holds every line
+  // before it, whose oks are still to come; do not send those again.
+  cursor_ = pos;
+}
+
+void Protocol::count_episode() {
+  resend_episodes_.push_back(counters_.lines_sent);
+  while (!resend_episodes_.empty() &&
+         resend_episodes_.front() < counters_.lines_sent - kEpisodeSpan) {
+    resend_episodes_.pop_front();
+  }
+  if (effective_flow_ == FlowMode::kWindow &&
+      static_cast<int>(resend_episodes_.size()) > config_.max_resend_episodes) {
+    effective_flow_ = FlowMode::kStopAndWait;
+    emit({EventKind::kFlowChanged,
+          fmt::format("{} resend requests in {} lines: sending one line at a time",
+                      resend_episodes_.size(), kEpisodeSpan)});
+  }
+}
+
+void Protocol::resync(long asked, TimeMs now) {
+  if (state_ == ProtocolState::kHandshake) {
+    restart_numbering(now);
+    return;
+  }
+  ++counters_.resyncs;
+  const long last_sent = next_number_ - 1;
+  if (++resyncs_without_progress_ > config_.max_resyncs) {
+    fail(ErrorCode::kProtocol,
+         fmt::format("the printer keeps asking for line {}, which was never sent (the last "
+                     "sent is {}): its line numbering runs ahead of the host's and {} "
+                     "re-synchronisations did not help",
+                     asked, last_sent, config_.max_resyncs));
+    return;
+  }
+  // A number above every one ever sent: a stale line still on its way cannot match it.
+  const long fresh = next_number_;
+  emit({EventKind::kResync,
+        fmt::format("the printer asked for line {}, never sent (the last sent is {}): "
+                    "M110 N{} and resending from the first unacknowledged line",
+                    asked, last_sent, fresh),
+        asked});
+  std::vector<Sent> again;
+  for (std::size_t i = acked_; i < history_.size(); ++i) {
+    const Sent& s = history_[i];
+    if (s.renumbers || (s.probe && s.job_index < 0)) continue;  // a new probe goes if needed
+    again.push_back(s);
+  }
+  history_.clear();
+  acked_ = cursor_ = high_water_ = 0;
+  stale_.clear();
+  recovering_ = false;
+  rewind_number_ = -1;
+  resend_counts_.clear();
+  error_last_line_ = -1;
+  next_number_ = fresh;
+  append_numbered(fmt::format("M110 N{}", fresh), -1);
+  resync_number_ = fresh;
+  for (const Sent& s : again) append_numbered(s.command, s.job_index, s.capture);
+  capture_lines_.clear();
+  last_progress_ = now;
+}
+
+}  // namespace rolypoly::printer
