@@ -53,6 +53,8 @@ Status Emulator::open_pty() {
   cfmakeraw(&tio);
   tcsetattr(fd, TCSANOW, &tio);
   fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK);
+  // A host the test forks must not inherit the printer's end: closing it would not hang up.
+  fcntl(fd, F_SETFD, FD_CLOEXEC);
   if (!config_.link_path.empty()) {
     // Replace the link in one step, as udev does: a host never sees it missing half-way.
     const std::string tmp = config_.link_path + ".new";

@@ -141,7 +141,7 @@ void Protocol::clear_numbering() {
   resend_counts_.clear();
   restart_pending_ = false;
   error_last_line_ = -1;
-  resync_number_ = -1;
+  resync_ = {};
   capture_lines_.clear();
 }
 
@@ -186,6 +186,9 @@ bool Protocol::window_allows(const Sent& next) const {
   // With nothing of ours in flight one line may always go: the firmware consumed the line it
   // rejected, which made room for it (and progress never waits on stale lines that vanished).
   if (in_flight() == 0) return true;
+  // A re-synchronisation's M110 and M115 go together: Marlin takes M110's number as it reads
+  // the line, and nothing else goes until M115's ok.
+  if (resync_.active) return true;
   // A query goes alone, so that what the printer prints until its ok is its answer.
   if (next.capture) return false;
   // Nothing follows an M110 (it renumbers), a pause (the printer waits for a person, and
@@ -246,7 +249,9 @@ void Protocol::pump(TimeMs now) {
       ++cursor_;
       continue;
     }
-    if (state_ == ProtocolState::kHandshake) break;
+    // Nothing new during a handshake, or while a re-synchronisation waits to learn which of
+    // the old lines the firmware took.
+    if (state_ == ProtocolState::kHandshake || resync_.active) break;
     if (!urgent_queue_.empty()) {
       // A prompt's answer: the printer waits for it with its buffers possibly full, and its
       // emergency parser acts on it as the bytes arrive.
@@ -407,11 +412,15 @@ void Protocol::handle_line(std::string_view line, TimeMs now) {
       handle_action(r, now);
       break;
     case ReplyKind::kFirmware:
+      if (resync_.active) {
+        resync_.report_seen = true;  // the re-synchronising M115: its ok comes next
+        break;
+      }
       firmware_.name = std::string(r.name);
       apply_firmware_defaults();
       break;
     case ReplyKind::kCapability:
-      handle_capability(r);
+      if (!resync_.active) handle_capability(r);
       break;
     case ReplyKind::kEcho:
       if (contains(r.text, "Unknown command")) {
@@ -512,7 +521,7 @@ void Protocol::disconnected(std::string_view why) {
   fail(ErrorCode::kDevice, fmt::format("the printer disconnected: {}", why));
 }
 
-Status Protocol::start_job(std::vector<std::string> commands, TimeMs now) {
+Status Protocol::start_job(std::vector<std::string> commands, TimeMs now, bool fresh_numbering) {
   if (state_ != ProtocolState::kReady) {
     return make_error(ErrorCode::kInvalidArgument,
                       fmt::format("cannot start a job while {}", to_string(state_)));
@@ -532,7 +541,7 @@ Status Protocol::start_job(std::vector<std::string> commands, TimeMs now) {
   state_ = ProtocolState::kPrinting;
   resend_episodes_.clear();
   resyncs_without_progress_ = 0;
-  restart_pending_ = true;
+  restart_pending_ = fresh_numbering;
   pump(now);
   check_job_finished(now);
   return ok_status();
@@ -611,7 +620,7 @@ void Protocol::emergency_stop(TimeMs now) {
 void Protocol::check_job_finished(TimeMs now) {
   (void)now;
   const bool drained = in_flight() == 0 && cursor_ == history_.size() && host_queue_.empty() &&
-                       query_queue_.empty() && urgent_queue_.empty();
+                       query_queue_.empty() && urgent_queue_.empty() && !resync_.active;
   if (!drained) return;
   if (state_ == ProtocolState::kPrinting && !restart_pending_ && job_next_ == job_size()) {
     state_ = ProtocolState::kReady;

@@ -10,7 +10,22 @@ namespace rolypoly::printer {
 void Protocol::handle_ok(const Reply& reply, TimeMs now) {
   ++counters_.oks;
   // Klipper answers M115 on its ok line: "ok FIRMWARE_NAME:Klipper FIRMWARE_VERSION:...".
-  if (const std::size_t fw = reply.text.find("FIRMWARE_NAME:"); fw != std::string_view::npos) {
+  const std::size_t fw = reply.text.find("FIRMWARE_NAME:");
+  if (resync_.active) {
+    // Which ok answers which line is unknown until the re-synchronising M115 is answered:
+    // count them (protocol_resend.cpp).
+    last_progress_ = now;
+    if (swallow_oks_ > 0 && !reply.temperatures.any()) {
+      --swallow_oks_;
+      return;
+    }
+    swallow_oks_ = 0;
+    ++resync_.oks;
+    if (fw != std::string_view::npos) resync_.report_seen = true;
+    if (resync_.report_seen) finish_resync(now);
+    return;
+  }
+  if (fw != std::string_view::npos) {
     std::string_view name = reply.text.substr(fw + 14);
     name = name.substr(0, std::min(name.find(" FIRMWARE_VERSION"), name.find(" SOURCE_CODE_URL")));
     firmware_.name = std::string(name);
@@ -73,7 +88,6 @@ void Protocol::ack_through(std::size_t end, TimeMs now) {
       stale_.clear();
       recovering_ = false;
     }
-    if (s.number == resync_number_) resync_number_ = -1;
     if (!s.probe && !s.renumbers) {
       // A line the printer took: whatever recovery was going on got somewhere.
       probes_without_progress_ = 0;

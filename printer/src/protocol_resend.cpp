@@ -1,4 +1,6 @@
 // Resend requests and re-synchronisation (PROTOCOL.md, "Resends").
+#include <algorithm>
+
 #include <fmt/format.h>
 
 #include "printer/protocol.h"
@@ -12,6 +14,15 @@ constexpr std::int64_t kEpisodeSpan = 1000;  // lines over which resend episodes
 
 void Protocol::handle_resend(long number, TimeMs now) {
   ++counters_.resends;
+  if (resync_.active &&
+      (number > next_number_ || history_.empty() || number < history_.front().number)) {
+    // An old line the firmware refused before our M110 reached it (or, if the M110 was lost,
+    // one of ours): counted, it says how many of the old lines it took.
+    ++resync_.refusals;
+    ++counters_.stale_resends_ignored;
+    emit({EventKind::kResend, "stale, ignored (re-synchronising)", number});
+    return;
+  }
   const long front = history_.empty() ? next_number_ : history_.front().number;
   if (number < front) {
     fail(ErrorCode::kProtocol,
@@ -23,12 +34,6 @@ void Protocol::handle_resend(long number, TimeMs now) {
     // No line of ours carries that number: the firmware's numbering is ahead of the host's
     // (it counted a line it never ran, or lost its count). Every line we send would be
     // refused, so renumber it to ours.
-    if (resync_number_ >= 0) {
-      // Lines that reached the firmware before our M110 repeat the request: echoes.
-      ++counters_.stale_resends_ignored;
-      emit({EventKind::kResend, "stale, ignored (re-synchronising)", number});
-      return;
-    }
     resync(number, now);
     return;
   }
@@ -117,19 +122,20 @@ void Protocol::resync(long asked, TimeMs now) {
                      asked, last_sent, config_.max_resyncs));
     return;
   }
-  // A number above every one ever sent: a stale line still on its way cannot match it.
-  const long fresh = next_number_;
   emit({EventKind::kResync,
         fmt::format("the printer asked for line {}, never sent (the last sent is {}): "
-                    "M110 N{} and resending from the first unacknowledged line",
-                    asked, last_sent, fresh),
+                    "M110 N{}, M115, then again from the first line it did not take",
+                    asked, last_sent, next_number_),
         asked});
-  std::vector<Sent> again;
-  for (std::size_t i = acked_; i < history_.size(); ++i) {
-    const Sent& s = history_[i];
-    if (s.renumbers || (s.probe && s.job_index < 0)) continue;  // a new probe goes if needed
-    again.push_back(s);
-  }
+  // The lines in flight are, in order, some the firmware took before its count jumped (their
+  // oks are still to come) and the rest, each refused with a request like this one. Which is
+  // which shows once the firmware has answered everything sent before our M115: count the
+  // requests and the oks until M115's report and its ok (finish_resync).
+  resync_ = {};
+  resync_.active = true;
+  resync_.old.assign(history_.begin() + static_cast<std::ptrdiff_t>(acked_), history_.end());
+  resync_.old_in_flight = in_flight();
+  resync_.refusals = 1;
   history_.clear();
   acked_ = cursor_ = high_water_ = 0;
   stale_.clear();
@@ -137,12 +143,52 @@ void Protocol::resync(long asked, TimeMs now) {
   rewind_number_ = -1;
   resend_counts_.clear();
   error_last_line_ = -1;
-  next_number_ = fresh;
-  append_numbered(fmt::format("M110 N{}", fresh), -1);
-  resync_number_ = fresh;
-  for (const Sent& s : again) append_numbered(s.command, s.job_index, s.capture);
   capture_lines_.clear();
+  resync_greet(now);
+}
+
+void Protocol::resync_greet(TimeMs now) {
+  // A number above every one ever sent: a stale line still on its way cannot match it.
+  append_numbered(fmt::format("M110 N{}", next_number_), -1);
+  append_numbered("M115", -1);
+  resync_.host_lines += 2;
+  resync_.report_seen = false;
   last_progress_ = now;
+}
+
+void Protocol::finish_resync(TimeMs now) {
+  // Both counts are exact when nothing else went wrong; a lost ok or a line lost in an
+  // overflowing buffer makes one of them too small, never too large, and a smaller count
+  // resends a line the firmware may have run rather than skip one it did not.
+  const auto in_flight_old = static_cast<long>(resync_.old_in_flight);
+  const long by_refusals = in_flight_old - resync_.refusals;
+  const long by_oks = resync_.oks - resync_.host_lines;
+  const auto taken =
+      static_cast<std::size_t>(std::clamp(std::min(by_refusals, by_oks), 0L, in_flight_old));
+  std::vector<Sent> old = std::move(resync_.old);
+  resync_ = {};
+  history_.clear();
+  acked_ = cursor_ = high_water_ = 0;
+  if (firmware_.advanced_ok) buffer_free_ = 0;  // its B is stale: the next ok tells
+  for (std::size_t i = 0; i < taken; ++i) {
+    if (old[i].job_index >= 0) {
+      resyncs_without_progress_ = 0;
+      probes_without_progress_ = 0;
+      job_acked_ = std::max(job_acked_, old[i].job_index + 1);
+      emit({EventKind::kLineAcked, {}, old[i].number, old[i].job_index});
+    }
+  }
+  emit({EventKind::kMessage,
+        fmt::format("re-synchronised: the printer took {} of the {} lines in flight", taken,
+                    in_flight_old)});
+  for (std::size_t i = taken; i < old.size(); ++i) {
+    const Sent& s = old[i];
+    if (s.renumbers || (s.probe && s.job_index < 0)) continue;  // a new probe goes if needed
+    if (s.job_index >= 0 && state_ == ProtocolState::kCancelling) continue;
+    append_numbered(s.command, s.job_index, s.capture);
+  }
+  last_progress_ = now;
+  pump(now);
 }
 
 }  // namespace rolypoly::printer

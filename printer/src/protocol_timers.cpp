@@ -94,6 +94,17 @@ void Protocol::tick_timeout(TimeMs now, bool now_due) {
   last_progress_ = now;
   stale_.clear();  // after this long, no line from before the rewind is still on the way
   recovering_ = false;
+  if (resync_.active) {
+    // The re-synchronising M110 or M115 (or an answer) was lost: greet again. The lines
+    // sent for it so far are counted in host_lines whether or not they were taken, which
+    // errs towards resending.
+    history_.clear();
+    acked_ = cursor_ = high_water_ = 0;
+    resync_greet(now);
+    emit({EventKind::kProbe, "re-synchronising again", history_.front().number});
+    pump(now);
+    return;
+  }
   if (!config_.asks_resend) {
     // The firmware dropped the line without a word: send it again.
     cursor_ = acked_;

@@ -13,6 +13,7 @@ struct CommandContext {
 void add_design_command(CLI::App& app, CommandContext& context);
 void add_gcode_stats_command(CLI::App& app, CommandContext& context);
 void add_printers_command(CLI::App& app, CommandContext& context);
+void add_console_command(CLI::App& app, CommandContext& context);
 void add_print_command(CLI::App& app, CommandContext& context);
 void add_slice_command(CLI::App& app, CommandContext& context);
 void add_verify_command(CLI::App& app, CommandContext& context);

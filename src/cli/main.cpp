@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   add_gcode_stats_command(app, context);
   add_printers_command(app, context);
   add_print_command(app, context);
+  add_console_command(app, context);
   add_slice_command(app, context);
   add_verify_command(app, context);
   add_calibrate_command(app, context);

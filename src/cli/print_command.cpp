@@ -1,19 +1,20 @@
-// rolypoly print FILE.gcode --port /dev/ttyACM0: streams a job to a printer over USB serial.
-// Progress on stderr; Ctrl-C asks, then cancels safely (heaters and motors off), a second
-// Ctrl-C is an emergency stop; typed commands p/r/c/! pause, resume, cancel, stop. Every
-// acknowledged line goes to a journal so that --resume-from-layer can finish the job.
+// rolypoly print FILE.gcode --port /dev/ttyACM0: prints a job over USB serial, or to and from
+// the printer's SD card. The printer library's PrintSession does the printing; this file wires
+// it to the terminal and signals: the progress line on stderr, Ctrl-C (asks, then cancels
+// safely; a second one is an emergency stop), typed p/r/c/! (pause, resume, cancel, stop),
+// the printer's prompts (typed answers or --answer) and the exit code.
 
-#include <poll.h>
 #include <signal.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <deque>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <fmt/core.h>
 
@@ -21,12 +22,10 @@
 #include "cli/exit_codes.h"
 #include "cli/printer_support.h"
 #include "cli/terminal.h"
+#include "printer/host_prompt.h"
 #include "printer/job.h"
-#include "printer/journal.h"
-#include "printer/ports.h"
-#include "printer/profiles.h"
-#include "printer/serial_port.h"
-#include "printer/streamer.h"
+#include "printer/print_session.h"
+#include "printer/sd_card.h"
 
 namespace rolypoly::cli {
 namespace {
@@ -38,18 +37,19 @@ extern "C" void on_sigint(int) { g_interrupts.fetch_add(1); }
 
 struct PrintArgs {
   std::string file;
-  std::string port;
-  std::optional<int> baud;
-  std::string profile;
-  std::string flow = "auto";
+  PrinterFlags printer;
   std::string log;
   std::string journal;
+  bool resume = false;
   std::optional<int> resume_layer;
-  int timeout_s = 30;
-  bool wait = false;
-  bool reset_on_close = false;
+  bool reconnect = false;
+  int reconnect_wait_s = 120;
+  std::vector<std::string> answers;
+  bool no_display_progress = false;
+  std::string to_sd;
+  bool upload_only = false;
+  std::string from_sd;
   bool quiet = false;
-  std::string profiles;
 };
 
 std::string clock_text(double s) {
@@ -66,49 +66,34 @@ std::string temps_text(const pr::Temperatures& t) {
   return s;
 }
 
-class Progress {
+// The progress line: a bar on a terminal, a line every tenth otherwise.
+class ProgressLine {
  public:
-  Progress(const TerminalOptions& options, const pr::Job& job, std::int64_t offset,
-           std::int64_t total)
-      : options_(options),
-        job_(job),
-        offset_(offset),
-        total_(total),
-        start_(std::chrono::steady_clock::now()) {}
+  explicit ProgressLine(const TerminalOptions& options) : options_(options) {}
 
-  void draw(std::int64_t acked, const pr::Temperatures& temps, bool force = false) {
+  void draw(const pr::SessionProgress& p, bool force = false) {
     const auto now = std::chrono::steady_clock::now();
     if (!force && now - last_ < std::chrono::milliseconds(250)) return;
     last_ = now;
-    const double elapsed = std::chrono::duration<double>(now - start_).count();
-    const std::int64_t done = offset_ + acked;
-    const double f = total_ > 0 ? static_cast<double>(done) / static_cast<double>(total_) : 1.0;
-    // The slicer's estimate when the file has one, else extrapolated from this run.
-    double remaining = -1;
-    if (job_.estimated_s) {
-      remaining = *job_.estimated_s * (1.0 - f);
-    } else if (acked > 50) {
-      remaining = elapsed *
-                  static_cast<double>(job_.commands.size() - static_cast<std::size_t>(acked)) /
-                  static_cast<double>(acked);
-    }
-    const std::string text =
-        fmt::format("{:5.1f} %  {}/{} lines  elapsed {}  remaining {}{}", f * 100.0, done, total_,
-                    clock_text(elapsed), remaining < 0 ? std::string("?") : clock_text(remaining),
-                    temps_text(temps));
+    const std::string state = p.waiting_for_user ? "  waiting for you" : p.paused ? "  paused" : "";
+    const std::string text = fmt::format(
+        "{:5.1f} %  {}/{} {}  elapsed {}  remaining {}{}  wire {:.0f} %  {:.0f} resends/min{}",
+        p.fraction * 100.0, p.done, p.total, p.bytes ? "bytes" : "lines", clock_text(p.elapsed_s),
+        p.remaining_s ? clock_text(*p.remaining_s) : std::string("?"), temps_text(p.temperatures),
+        p.wire_pct, p.resends_per_min, state);
     if (options_.progress_bar) {
-      constexpr int kWidth = 24;
-      const int filled = static_cast<int>(f * kWidth);
+      constexpr int kWidth = 20;
+      const int filled = static_cast<int>(p.fraction * kWidth);
       fmt::print(stderr, "\r[{}{}] {}\033[K", std::string(filled, '#'),
                  std::string(kWidth - filled, '.'), text);
       std::fflush(stderr);
       drawn_ = true;
-    } else if (!options_.quiet && (force || static_cast<int>(f * 10) > last_decile_)) {
-      last_decile_ = static_cast<int>(f * 10);
+    } else if (!options_.quiet && (force || static_cast<int>(p.fraction * 10) > last_decile_)) {
+      last_decile_ = static_cast<int>(p.fraction * 10);
       fmt::print(stderr, "progress: {}\n", text);
     }
   }
-  // Prints a line above the bar.
+  // A line above the bar.
   void say(const std::string& line) {
     if (drawn_) fmt::print(stderr, "\r\033[K");
     fmt::print(stderr, "{}\n", line);
@@ -121,313 +106,277 @@ class Progress {
 
  private:
   TerminalOptions options_;
-  const pr::Job& job_;
-  std::int64_t offset_, total_;
-  std::chrono::steady_clock::time_point start_, last_{};
+  std::chrono::steady_clock::time_point last_{};
   bool drawn_ = false;
   int last_decile_ = -1;
 };
 
-// Lines typed on stdin (a terminal), read without blocking.
-class Keyboard {
+// Ctrl-C, typed commands and prompt answers, between the session's steps.
+class Controls {
  public:
-  Keyboard() : enabled_(::isatty(STDIN_FILENO) == 1) {}
-  bool enabled() const { return enabled_; }
-  std::optional<std::string> line() {
-    if (!enabled_) return std::nullopt;
-    pollfd p{STDIN_FILENO, POLLIN, 0};
-    while (::poll(&p, 1, 0) > 0) {
-      char buf[256];
-      const ssize_t n = ::read(STDIN_FILENO, buf, sizeof buf);
-      if (n <= 0) {
-        enabled_ = false;
-        return std::nullopt;
-      }
-      partial_.append(buf, static_cast<std::size_t>(n));
+  Controls(pr::PrintSession& session, ProgressLine& line, std::vector<std::string> answers)
+      : session_(session), line_(line), answers_(answers.begin(), answers.end()) {}
+
+  void prompt(const pr::SessionPrompt& p) {
+    line_.say(fmt::format("printer asks: {}", p.text));
+    if (!p.note.empty()) line_.say(fmt::format("  (the file says: {})", p.note));
+    for (std::size_t i = 0; i < p.choices.size(); ++i) {
+      line_.say(fmt::format("  [{}] {}", i, p.choices[i]));
     }
-    const std::size_t nl = partial_.find('\n');
-    if (nl == std::string::npos) return std::nullopt;
-    std::string l = partial_.substr(0, nl);
-    partial_.erase(0, nl + 1);
-    return l;
+    while (!answers_.empty()) {
+      const std::string a = answers_.front();
+      answers_.pop_front();
+      const pr::HostPrompt hp{p.text, p.choices};
+      if (auto i = pr::choice_index(hp, a)) {
+        line_.say(fmt::format("answering {} ({}): --answer {}", *i, p.choices[*i], a));
+        session_.answer_prompt(*i);
+        return;
+      }
+      line_.say(fmt::format("warning: --answer '{}' names none of the buttons", a));
+    }
+    if (keys_.enabled()) {
+      line_.say("type the number or the name of a button, then Enter");
+    } else {
+      line_.say("no --answer left and no terminal: answer on the printer's display");
+    }
+  }
+
+  void poll() {
+    const int n = g_interrupts.load();
+    if (n >= 2 && !stopped_) {
+      stopped_ = true;
+      line_.say("emergency stop: M112");
+      session_.emergency_stop();
+      return;
+    }
+    if (n == 1 && !asking_) {
+      asking_ = true;
+      if (keys_.enabled()) {
+        line_.say(
+            "cancel the print? heaters and motors go off [y/N] (Ctrl-C again: emergency stop)");
+      } else {
+        line_.say("cancelling: heaters and motors off");
+        session_.cancel();
+      }
+    }
+    if (auto typed = keys_.line()) handle(*typed);
+    line_.draw(session_.progress());
   }
 
  private:
-  bool enabled_;
-  std::string partial_;
-};
-
-int run_print(const PrintArgs& args) {
-  TerminalOptions options = detect_terminal(args.quiet);
-  Terminal term(options);
-
-  auto loaded = pr::load_job(args.file);
-  if (!loaded.ok()) {
-    term.error(loaded.error(), "fix or re-slice the file");
-    return exit_code_for(loaded.error().code);
-  }
-  pr::Job job = std::move(loaded).value();
-  const std::int64_t original_size = static_cast<std::int64_t>(job.commands.size());
-  const std::string journal_path = args.journal.empty() ? args.file + ".journal" : args.journal;
-
-  std::int64_t offset = 0;  // original lines not resent (resume)
-  std::size_t preamble = 0;
-  if (args.resume_layer) {
-    std::optional<double> stopped_z;
-    auto record = pr::read_journal(journal_path);
-    if (record.ok()) {
-      stopped_z = record->z_mm;
-      term.info(fmt::format("journal {}: {} of {} lines acknowledged, layer {} at Z {:.2f} mm",
-                            journal_path, record->acknowledged, record->commands, record->layer,
-                            record->z_mm));
-    } else {
-      term.warning(fmt::format("no journal at {}: the nozzle height is assumed to be layer {}'s",
-                               journal_path, *args.resume_layer));
-    }
-    auto resumed = pr::resume_from_layer(job, *args.resume_layer, stopped_z);
-    if (!resumed.ok()) {
-      term.error(placed(resumed.error(), args.file));
-      return kExitUsage;
-    }
-    if (record.ok() && resumed->skipped > record->acknowledged) {
-      term.warning(fmt::format(
-          "layer {} starts after the last acknowledged line {}: lines {}-{} "
-          "will not be printed",
-          *args.resume_layer, record->acknowledged, record->acknowledged + 1, resumed->skipped));
-    }
-    if (stopped_z &&
-        job.layers[static_cast<std::size_t>(*args.resume_layer)].z_mm + 1e-6 < *stopped_z) {
-      term.warning(
-          fmt::format("layer {} is below where the job stopped (Z {:.2f} mm): the nozzle "
-                      "will move down onto printed layers",
-                      *args.resume_layer, *stopped_z));
-    }
-    offset = resumed->skipped;
-    preamble = resumed->preamble;
-    job = std::move(resumed->job);
-  }
-
-  // The port: --port, else the first known printer (waiting for one with --wait).
-  auto table = pr::UsbIdTable::load(usb_ids_path(args.profiles).string());
-  auto profiles = pr::load_firmware_profiles(firmware_profiles_path(args.profiles).string());
-  std::string port_path = args.port;
-  std::string profile_name = args.profile;
-  if (table.ok()) {
-    if (port_path.empty()) {
-      auto found = args.wait ? pr::wait_for_printer(*table, args.timeout_s * 4)
-                             : pr::wait_for_printer(*table, 0);
-      if (!found.ok()) {
-        term.error(found.error(), "plug the printer in, or pass --port");
-        return kExitDevice;
+  void handle(const std::string& typed) {
+    if (asking_ && g_interrupts.load() == 1 && keys_.enabled()) {
+      asking_ = false;
+      if (!typed.empty() && (typed.front() == 'y' || typed.front() == 'Y')) {
+        line_.say("cancelling: heaters and motors off");
+        session_.cancel();
+      } else {
+        g_interrupts = 0;
+        line_.say("continuing");
       }
-      port_path = found->path;
-      if (profile_name.empty() && found->match) profile_name = found->match->firmware;
-      term.info(fmt::format("using {} ({})", port_path, found->match ? found->match->name : "?"));
-    } else if (profile_name.empty()) {
-      if (auto ports = pr::list_ports(*table); ports.ok()) {
-        for (const auto& p : *ports) {
-          if (p.path == port_path && p.match) profile_name = p.match->firmware;
-        }
-      }
-    }
-  } else if (port_path.empty()) {
-    term.error(table.error(), "pass --port");
-    return kExitUsage;
-  }
-
-  pr::ProtocolConfig config;
-  int baud = 115200;
-  if (!profile_name.empty()) {
-    if (!profiles.ok() || !profiles->count(profile_name)) {
-      term.error(make_error(ErrorCode::kInvalidArgument,
-                            fmt::format("unknown printer profile '{}'", profile_name)),
-                 "see profiles/printers/firmware.json");
-      return kExitUsage;
-    }
-    const pr::FirmwareProfile& fp = profiles->at(profile_name);
-    if (!fp.gcode) {
-      term.error(make_error(ErrorCode::kUnsupported, fp.description));
-      return kExitDevice;
-    }
-    fp.apply(config);
-    baud = fp.baud;
-  }
-  if (args.baud) baud = *args.baud;
-  if (args.flow == "window") config.flow = pr::FlowMode::kWindow;
-  if (args.flow == "stop-and-wait") config.flow = pr::FlowMode::kStopAndWait;
-  config.ok_timeout_ms = static_cast<pr::TimeMs>(args.timeout_s) * 1000;
-
-  auto port =
-      pr::open_serial_port(port_path, {.baud = baud, .hangup_on_close = args.reset_on_close});
-  if (!port.ok()) {
-    term.error(placed(port.error(), port_path),
-               "check the path, that no other program (OctoPrint, a slicer) holds it, and that "
-               "you are in the dialout group");
-    return kExitDevice;
-  }
-  pr::ConversationLog log;
-  if (!args.log.empty()) {
-    if (auto s = log.open(args.log); !s.ok()) {
-      term.error(s.error());
-      return kExitOutput;
-    }
-  }
-  pr::Protocol protocol(config);
-  pr::Streamer streamer(**port, protocol, args.log.empty() ? nullptr : &log);
-  Progress progress(options, job, offset - static_cast<std::int64_t>(preamble), original_size);
-
-  auto on_event = [&](const pr::Event& e) {
-    switch (e.kind) {
-      case pr::EventKind::kWarning:
-        progress.say(fmt::format("printer: {}", e.text));
-        break;
-      case pr::EventKind::kFlowChanged:
-      case pr::EventKind::kHostAction:
-      case pr::EventKind::kReset:
-      case pr::EventKind::kEmergencyStop:
-        progress.say(fmt::format("{}: {}", to_string(e.kind), e.text));
-        break;
-      default:
-        break;
-    }
-  };
-
-  term.info(fmt::format("connecting to {} at {} baud ({})", port_path, baud, (*port)->backend()));
-  if (auto s = streamer.handshake(30000, on_event); !s.ok()) {
-    term.error(placed(s.error(), port_path),
-               "check the baud rate (115200 or 250000) and the cable");
-    return exit_code_for(s.error().code);
-  }
-  term.info(fmt::format(
-      "connected: {} ({})",
-      protocol.firmware().name.empty() ? "unknown firmware" : protocol.firmware().name,
-      protocol.flow() == pr::FlowMode::kWindow ? "send-ahead window" : "one line at a time"));
-
-  pr::JournalWriter journal;
-  if (auto s = journal.open(journal_path, args.file, original_size); !s.ok()) {
-    term.warning(s.error().message + "; the job cannot be resumed after a crash");
-  }
-  // Journal indices are the original file's, so a resumed job's journal resumes too.
-  auto original_index = [&](std::int64_t acked) {
-    return std::max<std::int64_t>(0, offset + acked - static_cast<std::int64_t>(preamble));
-  };
-  auto last_journal = std::chrono::steady_clock::now();
-  auto write_journal = [&](std::int64_t acked) {
-    const std::int64_t idx = std::min(acked, static_cast<std::int64_t>(job.commands.size()));
-    const int layer_new = pr::layer_of(job, idx > 0 ? idx - 1 : 0);
-    const int layer = args.resume_layer ? *args.resume_layer + layer_new : layer_new;
-    journal.ack(original_index(acked), layer, pr::state_before(job, idx).z);
-  };
-
-  std::signal(SIGINT, on_sigint);
-  Keyboard keys;
-  bool asking = false;
-  auto poll = [&] {
-    const int n = g_interrupts.load();
-    if (n >= 2 && protocol.state() != pr::ProtocolState::kHalted) {
-      progress.say("emergency stop: M112");
-      protocol.emergency_stop(pr::monotonic_ms());
       return;
     }
-    if (n == 1 && !asking) {
-      if (keys.enabled()) {
-        asking = true;
-        progress.say(
-            "cancel the print? heaters and motors go off [y/N] (Ctrl-C again: emergency stop)");
-      } else {
-        progress.say("cancelling: heaters and motors off");
-        protocol.cancel(pr::monotonic_ms());
+    if (const auto& open = session_.open_prompt()) {
+      const pr::HostPrompt hp{open->text, open->choices};
+      if (auto i = pr::choice_index(hp, typed)) {
+        session_.answer_prompt(*i);
+        line_.say(fmt::format("answered: {}", open->choices[*i]));
+        return;
       }
     }
-    if (auto line = keys.line()) {
-      if (asking) {
-        asking = false;
-        if (!line->empty() && (line->front() == 'y' || line->front() == 'Y')) {
-          progress.say("cancelling: heaters and motors off");
-          protocol.cancel(pr::monotonic_ms());
-        } else {
-          g_interrupts = 0;
-          progress.say("continuing");
-        }
-      } else if (*line == "p") {
-        protocol.pause();
-        progress.say("paused (r to resume)");
-      } else if (*line == "r") {
-        protocol.resume(pr::monotonic_ms());
-        progress.say("resumed");
-      } else if (*line == "c") {
-        protocol.cancel(pr::monotonic_ms());
-        progress.say("cancelling: heaters and motors off");
-      } else if (*line == "!") {
-        protocol.emergency_stop(pr::monotonic_ms());
-        progress.say("emergency stop: M112");
-      } else if (!line->empty()) {
-        progress.say("commands: p pause, r resume, c cancel, ! emergency stop");
-      }
+    if (typed == "p") {
+      session_.pause();
+      line_.say("paused (r to resume)");
+    } else if (typed == "r") {
+      session_.resume();
+      line_.say("resumed");
+    } else if (typed == "c") {
+      session_.cancel();
+      line_.say("cancelling: heaters and motors off");
+    } else if (typed == "!") {
+      session_.emergency_stop();
+      line_.say("emergency stop: M112");
+    } else if (!typed.empty()) {
+      line_.say("commands: p pause, r resume, c cancel, ! emergency stop");
     }
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last_journal > std::chrono::milliseconds(500)) {
-      last_journal = now;
-      write_journal(protocol.job_acked());
-    }
-    progress.draw(protocol.job_acked(), protocol.temperatures());
-  };
+  }
 
-  Status result = streamer.run_job(job.commands, on_event, poll);
-  std::signal(SIGINT, SIG_DFL);
-  write_journal(protocol.job_acked());
-  progress.draw(protocol.job_acked(), protocol.temperatures(), true);
-  progress.finish();
-  const auto& c = protocol.counters();
-  term.info(fmt::format("{} lines sent, {} resend requests ({} stale, ignored), {} timeout probes",
-                        c.lines_sent, c.resends, c.stale_resends_ignored, c.probes));
+  pr::PrintSession& session_;
+  ProgressLine& line_;
+  std::deque<std::string> answers_;
+  Keyboard keys_;
+  bool asking_ = false, stopped_ = false;
+};
+
+int finish(Terminal& term, ProgressLine& line, pr::PrintSession& session, const Status& result,
+           const std::string& hint_when_failed) {
+  line.draw(session.progress(), true);
+  line.finish();
+  term.info(session.summary());
   if (result.ok()) {
-    journal.end("done", "");
     term.info("done");
     return kExitOk;
   }
-  journal.end(result.error().code == ErrorCode::kCancelled ? "cancelled" : "failed",
-              result.error().message);
   if (result.error().code == ErrorCode::kCancelled) {
     term.error(result.error());
     return kExitCancelled;
   }
-  const std::int64_t acked = original_index(protocol.job_acked());
-  const int layer = (args.resume_layer ? *args.resume_layer : 0) +
-                    pr::layer_of(job, std::max<std::int64_t>(0, protocol.job_acked() - 1));
-  term.error(placed(result.error(), port_path),
-             fmt::format("{} of {} lines were acknowledged (layer {}); after fixing the cause, "
-                         "resume with: rolypoly print {} --port {} --resume-from-layer {}",
-                         acked, original_size, layer, args.file, port_path, layer));
+  term.error(result.error(), hint_when_failed);
   return exit_code_for(result.error().code);
+}
+
+int run_print(const PrintArgs& args) {
+  TerminalOptions options = detect_terminal(args.quiet);
+  Terminal term(options);
+  if (args.file.empty() && args.from_sd.empty()) {
+    term.error(make_error(ErrorCode::kInvalidArgument, "give a G-code file, or --from-sd NAME"));
+    return kExitUsage;
+  }
+  if (!args.file.empty() && !args.from_sd.empty()) {
+    term.error(make_error(ErrorCode::kInvalidArgument,
+                          "--from-sd prints a file already on the card: give no FILE with it"));
+    return kExitUsage;
+  }
+  if ((args.resume || args.resume_layer) && (!args.to_sd.empty() || !args.from_sd.empty())) {
+    term.error(make_error(ErrorCode::kInvalidArgument,
+                          "--resume and --resume-from-layer stream the file; they do not go "
+                          "with --to-sd or --from-sd"));
+    return kExitUsage;
+  }
+
+  auto setup = printer_setup(args.printer);
+  if (!setup.ok()) {
+    term.error(setup.error(), "plug the printer in, pass --port, or check --profile");
+    return exit_code_for(setup.error().code);
+  }
+  if (!setup->port.board.empty())
+    term.info(fmt::format("{}: {}", setup->port.path, setup->port.board));
+
+  pr::PrintOptions po;
+  po.port = setup->port;
+  po.port_options = setup->port_options;
+  po.protocol = setup->protocol;
+  po.job_path = args.file;
+  po.log_path = args.log;
+  po.display_progress = !args.no_display_progress;
+  po.reconnect_s = args.reconnect ? args.reconnect_wait_s : 0;
+  if (!args.file.empty() && args.to_sd.empty()) {
+    po.journal_path = args.journal.empty() ? args.file + ".journal" : args.journal;
+  }
+  if (args.resume) po.resume = pr::ResumeFrom::kJournal;
+  if (args.resume_layer) {
+    po.resume = pr::ResumeFrom::kLayer;
+    po.resume_layer = *args.resume_layer;
+  }
+
+  std::optional<pr::PrintSession> session;
+  std::string sd_name;
+  if (!args.from_sd.empty()) {
+    auto name = pr::sd_file_name(args.from_sd, "");
+    if (!name.ok()) {
+      term.error(name.error());
+      return kExitUsage;
+    }
+    sd_name = *name;
+    session.emplace(pr::PrintSession::for_sd_card(po));
+  } else {
+    auto job = pr::load_job(args.file);
+    if (!job.ok()) {
+      term.error(job.error(), "fix or re-slice the file");
+      return exit_code_for(job.error().code);
+    }
+    std::vector<std::string> notes;
+    auto prepared = pr::PrintSession::prepare(std::move(job).value(), po, &notes);
+    for (const std::string& n : notes) {
+      if (n.rfind("warning: ", 0) == 0) {
+        term.warning(n.substr(9));
+      } else {
+        term.info(n);
+      }
+    }
+    if (!prepared.ok()) {
+      term.error(prepared.error());
+      return exit_code_for(prepared.error().code);
+    }
+    session.emplace(std::move(prepared).value());
+    if (!args.to_sd.empty()) {
+      auto name = pr::sd_file_name(args.to_sd == "-" ? "" : args.to_sd, args.file);
+      if (!name.ok()) {
+        term.error(name.error());
+        return kExitUsage;
+      }
+      sd_name = *name;
+    }
+  }
+
+  ProgressLine line(options);
+  Controls controls(*session, line, args.answers);
+  pr::SessionHooks hooks;
+  hooks.info = [&](const std::string& s) {
+    if (!options.quiet) line.say(s);
+  };
+  hooks.warning = [&](const std::string& s) { line.say("warning: " + s); };
+  hooks.prompt = [&](const pr::SessionPrompt& p) { controls.prompt(p); };
+  hooks.prompt_closed = [&] { line.say("the prompt closed"); };
+  hooks.poll = [&] { controls.poll(); };
+
+  std::signal(SIGINT, on_sigint);
+  Status result = ok_status();
+  std::string hint;
+  if (!args.from_sd.empty()) {
+    result = session->print_from_sd(sd_name, hooks);
+  } else if (!args.to_sd.empty()) {
+    result = session->upload_to_sd(sd_name, hooks);
+    if (result.ok() && !args.upload_only) result = session->print_from_sd(sd_name, hooks);
+    hint = "the file is unchanged; run the same command again";
+  } else {
+    result = session->run(hooks);
+    hint = session->resume_hint();
+  }
+  std::signal(SIGINT, SIG_DFL);
+  if (!result.ok() && result.error().code == ErrorCode::kDevice && !session->connected()) {
+    hint =
+        "check the path, that no other program (OctoPrint, a slicer) holds the port, that you "
+        "are in the dialout group, and the baud rate (115200 or 250000)";
+  }
+  return finish(term, line, *session, result, hint);
 }
 
 }  // namespace
 
 void add_print_command(CLI::App& app, CommandContext& context) {
   auto args = std::make_shared<PrintArgs>();
-  auto* cmd = app.add_subcommand("print", "Print a G-code file on a printer over USB serial");
-  cmd->add_option("file", args->file, "G-code file")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--port", args->port, "Serial port (default: the first known printer)");
-  cmd->add_option("--baud", args->baud, "Baud rate (default: the printer profile's, or 115200)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--profile", args->profile,
-                  "Firmware profile from profiles/printers/firmware.json (default: by USB ID)");
-  cmd->add_option("--flow", args->flow, "auto, window or stop-and-wait")
-      ->check(CLI::IsMember({"auto", "window", "stop-and-wait"}));
+  auto* cmd = app.add_subcommand(
+      "print", "Print a G-code file on a printer over USB serial, or to and from its SD card");
+  cmd->add_option("file", args->file, "G-code file")->check(CLI::ExistingFile);
+  add_printer_flags(*cmd, args->printer);
   cmd->add_option("--log", args->log, "Write the whole conversation to this file");
   cmd->add_option("--journal", args->journal,
                   "Journal of acknowledged lines (default: FILE.journal)");
+  cmd->add_flag("--resume", args->resume,
+                "Resume an interrupted job from the first line the printer had not acknowledged "
+                "(from the journal), restoring temperatures, position and extrusion");
   cmd->add_option("--resume-from-layer", args->resume_layer,
-                  "Resume an interrupted job from this layer (0-based), restoring temperatures "
-                  "and position")
+                  "Resume an interrupted job from the start of this layer (0-based) instead")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--timeout", args->timeout_s, "Seconds without an ok before probing")
+  cmd->add_flag("--reconnect", args->reconnect,
+                "When the printer disconnects (a USB re-enumeration), wait for the same printer "
+                "(VID:PID and serial) and resume from the first unacknowledged line");
+  cmd->add_option("--reconnect-wait", args->reconnect_wait_s,
+                  "Seconds --reconnect waits for the printer (default 120)")
       ->check(CLI::PositiveNumber);
-  cmd->add_flag("--wait", args->wait, "Wait for a known printer to be plugged in");
-  cmd->add_flag("--reset-on-close", args->reset_on_close, "Drop DTR on close (resets most boards)");
+  cmd->add_option("--answer", args->answers,
+                  "Answer the printer's prompts, in order: a button's number or name "
+                  "(repeatable; for scripts)");
+  cmd->add_flag("--no-display-progress", args->no_display_progress,
+                "Do not send M73 progress to the printer's display");
+  cmd->add_option("--to-sd", args->to_sd,
+                  "Upload FILE to the printer's SD card as this 8.3 name ('-': from FILE's name), "
+                  "verify it (M20 size), then print it from the card");
+  cmd->add_flag("--upload-only", args->upload_only, "With --to-sd: upload and verify only");
+  cmd->add_option("--from-sd", args->from_sd,
+                  "Print this file of the printer's SD card (M23, M24; progress by M27)");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress");
-  cmd->add_option("--profiles", args->profiles, "Profiles folder");
   cmd->callback([args, &context] { context.exit_code = run_print(*args); });
 }
 

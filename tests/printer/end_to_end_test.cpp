@@ -84,7 +84,7 @@ const Job& test_job() {
 std::vector<std::string> without_host_commands(const std::vector<std::string>& executed) {
   std::vector<std::string> out;
   for (const auto& c : executed) {
-    if (c == "M110 N0" || c == "M115" || c == "M105" || c.rfind("M155", 0) == 0) continue;
+    if (c.rfind("M110", 0) == 0 || c == "M115" || c == "M105" || c.rfind("M155", 0) == 0) continue;
     out.push_back(c);
   }
   return out;

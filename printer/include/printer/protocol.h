@@ -124,8 +124,10 @@ class Protocol {
   void disconnected(std::string_view why);
 
   // Starts a job of stripped, sendable commands (see check_sendable). Requires kReady and at
-  // least one command. The job is framed from line 1 after a fresh `N0 M110 N0*125`.
-  Status start_job(std::vector<std::string> commands, TimeMs now);
+  // least one command. The job is framed from line 1 after a fresh `N0 M110 N0*125`, unless
+  // fresh_numbering is false (an SD upload, where the firmware would write the M110 into
+  // the file): then it goes on from the numbering the session already has.
+  Status start_job(std::vector<std::string> commands, TimeMs now, bool fresh_numbering = true);
   // A numbered command from the user, sent before further job lines.
   void send_command(std::string_view command, TimeMs now);
   // A numbered command sent alone (nothing else in flight); every line the printer prints
@@ -213,6 +215,8 @@ class Protocol {
   void handle_resend(long number, TimeMs now);
   void rewind_to(std::size_t pos, long number);
   void resync(long asked, TimeMs now);
+  void resync_greet(TimeMs now);
+  void finish_resync(TimeMs now);
   void count_episode();
 
   // protocol_timers.cpp: timeouts, probes, polls.
@@ -266,7 +270,19 @@ class Protocol {
   TimeMs error_time_ = 0;
   int buffer_free_ = -1;  // last ADVANCED_OK B
   int resyncs_without_progress_ = 0;
-  long resync_number_ = -1;  // the number of the re-synchronising M110 until its ok
+  // A re-synchronisation under way (protocol_resend.cpp): the lines from the first
+  // unacknowledged one on when the firmware asked for a line never sent, and what came back
+  // since. Each old line the firmware refused made one request; each it took makes one ok.
+  struct Resync {
+    bool active = false;
+    std::vector<Sent> old;
+    std::size_t old_in_flight = 0;  // how many of `old` had been sent
+    int refusals = 0;               // requests for lines never sent
+    int oks = 0;                    // oks that answer no request
+    int host_lines = 0;             // its M110s and M115s (each makes an ok when taken)
+    bool report_seen = false;       // M115's FIRMWARE_NAME: the ok after it ends it
+  };
+  Resync resync_;
 
   // Timing.
   TimeMs last_progress_ = 0;  // last ok or send into an empty pipe
