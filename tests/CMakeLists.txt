@@ -17,8 +17,8 @@ add_dependencies(rolypoly_tests rolypoly)
 # one at a time per test (ctest -j still parallelises across tests).
 # Suites whose fixture designs and slices a toy once (SetUpTestSuite) run as one ctest test
 # each: as separate processes, every test would repeat the 10–30 s of slicing.
-set(ROLYPOLY_SHARED_FIXTURE_SUITES PostprocessPrusaSlicer VerifyPrusaSlicer SliceCommand CuraPlugin
-    WeightPocketPrusaSlicer PartMaterialsSlicers VerifyMaterialsPrusaSlicer)
+set(ROLYPOLY_SHARED_FIXTURE_SUITES PostprocessPrusaSlicer VerifyPrusaSlicer VerifySlicers SliceCommand
+    CuraPlugin WeightPocketPrusaSlicer PartMaterialsSlicers VerifyMaterialsPrusaSlicer)
 list(JOIN ROLYPOLY_SHARED_FIXTURE_SUITES ".*:" shared_filter)
 gtest_discover_tests(rolypoly_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
                      TEST_FILTER "-${shared_filter}.*")
@@ -40,7 +40,9 @@ if(ROLYPOLY_BUILD_BENCH)
     target_link_libraries(rolypoly_bench PRIVATE rolypoly_lib rolypoly_printer benchmark::benchmark)
     target_compile_definitions(rolypoly_bench PRIVATE
       ROLYPOLY_SHARED_MESHES_DIR="${PROJECT_SOURCE_DIR}/../shared/meshes"
-      ROLYPOLY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+      ROLYPOLY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      ROLYPOLY_CLI_PATH="$<TARGET_FILE:rolypoly>")
+    add_dependencies(rolypoly_bench rolypoly)
   endif()
 endif()
 

@@ -39,9 +39,10 @@ Result<SlicerLoopResult> fit_design_to_slicer(design::Design& d, const record::D
     Result<slicer::SliceOutcome> sliced = slicer::slice_design_folder(request);
     if (!sliced) return sliced.error();
     result.gcode = sliced->gcode;
-    Result<record::DesignRecord> record = record::read_design_record(folder / "design.json");
-    if (!record) return record.error();
-    Result<verify::VerifyReport> as_sliced = verify::verify_print(sliced->gcode, *record, read);
+    Result<verify::Design> loaded = verify::load_design(folder / "design.json");
+    if (!loaded) return loaded.error();
+    const record::DesignRecord* record = &loaded->record;
+    Result<verify::VerifyReport> as_sliced = verify::verify_print(sliced->gcode, *loaded, read);
     if (!as_sliced) return as_sliced.error();
     const design::ToyCheck& c = as_sliced->check;
     result.rounds.push_back({c.off_axis_mm, c.whole.center_of_mass_mm, c.whole.mass_g,

@@ -130,6 +130,8 @@ nlohmann::ordered_json report_json(const gcode::ExtrusionReport& r, const GcodeS
                          {"primes", n.primes},
                          {"wiped_mm", n.wiped_mm},
                          {"wipes", n.wipes},
+                         {"blobbed_mm", n.blobbed_mm},
+                         {"blobs", n.blobs},
                          {"firmware_retracts", n.firmware_retracts},
                          {"firmware_unretracts", n.firmware_unretracts}};
   j["warnings"] = r.warnings;
@@ -192,10 +194,10 @@ void print_human(const gcode::ExtrusionReport& r, const GcodeStatsArgs& args) {
   }
   const auto& n = r.non_depositing;
   fmt::print(
-      "\n  not deposited: retracted {:.1f} mm ({}), primed {:.1f} mm ({}), wiped {:.1f} mm "
-      "({}), firmware G10/G11 {}/{}\n",
+      "\n  not deposited: retracted {:.1f} mm ({}), refilled {:.1f} mm ({}), wiped {:.1f} mm "
+      "({}), firmware G10/G11 {}/{}; deposited in place beyond a refill: {:.2f} mm ({})\n",
       n.retracted_mm, n.retracts, n.primed_mm, n.primes, n.wiped_mm, n.wipes, n.firmware_retracts,
-      n.firmware_unretracts);
+      n.firmware_unretracts, n.blobbed_mm, n.blobs);
   if (r.footer_filament_mm || r.footer_filament_cm3) {
     const double deposited_mm = r.model_total.filament_mm + r.excluded_total.filament_mm;
     fmt::print("  slicer's footer:");

@@ -31,7 +31,7 @@ struct PostprocessArgs {
   std::optional<double> filament_diameter_mm;
   bool check_only = false;
   bool no_correct = false;
-  double max_off_axis_mm = 0.3;
+  double max_lean_deg = 1.5;
   bool json = false;
   bool quiet = false;
 };
@@ -51,6 +51,8 @@ const char* outcome_text(postprocess::Outcome o) {
       return "report written";
     case postprocess::Outcome::kCorrected:
       return "sparse infill corrected, report written";
+    case postprocess::Outcome::kNoGain:
+      return "correction discarded (no better): unchanged";
     case postprocess::Outcome::kRejected:
       return "rejected: unchanged";
   }
@@ -77,7 +79,7 @@ void run(const PostprocessArgs& args, CommandContext& context) {
     context.exit_code = kExitInput;
     return;
   }
-  auto design = record::read_design_record(*design_path);
+  auto design = verify::load_design(*design_path);
   if (!design) {
     terminal.error(design.error(), "give the design.json written by rolypoly design");
     context.exit_code = kExitInput;
@@ -86,32 +88,28 @@ void run(const PostprocessArgs& args, CommandContext& context) {
   postprocess::PostprocessOptions options;
   options.check_only = args.check_only;
   options.correct = !args.no_correct;
-  options.max_off_axis_mm = args.max_off_axis_mm;
-  options.read.filament_diameter_mm = args.filament_diameter_mm;
-  if (!options.read.filament_diameter_mm) {
+  options.verify.max_lean_deg = args.max_lean_deg;
+  options.verify.filament_diameter_mm = args.filament_diameter_mm;
+  if (!options.verify.filament_diameter_mm) {
     // PrusaSlicer's G-code names its filament; its environment does too.
     const std::string d = env("SLIC3R_FILAMENT_DIAMETER");
     char* end = nullptr;
     const double v = d.empty() ? 0.0 : std::strtod(d.c_str(), &end);
     if (v > 0 && v < 10 && end && (*end == '\0' || *end == ','))
-      options.read.filament_diameter_mm = v;
+      options.verify.filament_diameter_mm = v;
   }
-  options.read.bead_below_nozzle = true;
   options.design_label = design_path->string();
   options.version = ROLYPOLY_VERSION;
   // A weight pocket's pause goes in first, so that the report covers it
   // (postprocess/weight_pause.h).
   auto result = postprocess::postprocess_with_weight_pause(
-      gcode, *design, options.check_only, [&](const std::filesystem::path& file) {
+      gcode, design->record, options.check_only, [&](const std::filesystem::path& file) {
         return postprocess::postprocess_gcode(file, *design, options, terminal.progress());
       });
   terminal.finish_progress();
   if (!result) {
     const Error& e = result.error();
-    terminal.error(e,
-                   e.code == ErrorCode::kInvalidArgument && !args.filament_diameter_mm
-                       ? "the G-code was left unchanged; for Cura's G-code give --filament-diameter"
-                       : "the G-code was left unchanged");
+    terminal.error(e, "the G-code was left unchanged");
     context.exit_code =
         e.message.rfind(postprocess::kWriteFailure, 0) == 0 ? kExitOutput : kExitInput;
     return;
@@ -126,6 +124,7 @@ void run(const PostprocessArgs& args, CommandContext& context) {
     j["design"] = design_path->string();
     j["outcome"] = outcome_text(r.outcome);
     j["rights_itself"] = r.rights_itself;
+    j["verdict"] = r.verdict_line;
     ordered_json report = ordered_json::object();
     for (const auto& [k, v] : r.entries) report[k] = v;
     j["report"] = report;
@@ -138,6 +137,8 @@ void run(const PostprocessArgs& args, CommandContext& context) {
       j["margin_mm"] = c.margin_mm;
       j["margin_ratio"] = c.margin_ratio;
       j["lean_deg"] = c.lean_deg;
+      j["max_lean_deg"] = fr->verdict.max_lean_deg;
+      j["verdict_kind"] = std::string(verify::to_string(fr->verdict.verdict));
       j["swing_amplitude_deg"] = c.amplitude_deg;
     }
     if (r.before) {
@@ -166,9 +167,11 @@ void run(const PostprocessArgs& args, CommandContext& context) {
       if (k != "body_hash") fmt::print("  {:<15} {}\n", k, v);
   }
   if (!r.rights_itself) {
-    terminal.error(
-        make_error(ErrorCode::kNotSelfRighting, r.problem, gcode.string()),
-        r.outcome == postprocess::Outcome::kRejected ? "the G-code was left unchanged" : "");
+    const bool unchanged =
+        r.outcome == postprocess::Outcome::kRejected || r.outcome == postprocess::Outcome::kNoGain;
+    terminal.error(make_error(ErrorCode::kNotSelfRighting,
+                              r.problem.empty() ? r.verdict_line : r.problem, gcode.string()),
+                   unchanged ? "the G-code was left unchanged" : "");
     context.exit_code = kExitNotSelfRighting;
     return;
   }
@@ -181,13 +184,13 @@ void add_postprocess_command(CLI::App& app, CommandContext& context) {
   auto args = std::make_shared<PostprocessArgs>();
   auto* cmd = app.add_subcommand(
       "postprocess",
-      "Slicer post-processing script: measure the sliced toy, correct its sparse infill (±15 % at "
-      "most) "
-      "when the centre of mass misses the axis or sits too high, write a report into the G-code "
-      "header "
-      "and replace the file atomically; exit 5, leaving the file unchanged, if the toy would not "
-      "right "
-      "itself. PrusaSlicer/OrcaSlicer: Print Settings > Output options > Post-processing scripts");
+      "Slicer post-processing script: find the toy in the G-code and measure it, correct its "
+      "sparse infill (±15 % at most) when the centre of mass misses the axis or sits too high, "
+      "keep the correction only if the re-measured toy is better, write a report into the "
+      "G-code header and replace the file atomically; exit 5, leaving the file unchanged, if the "
+      "toy would not right itself or would lean more than --max-lean, exit 3 if the G-code does "
+      "not print the design. PrusaSlicer/OrcaSlicer: Print Settings > Output options > "
+      "Post-processing scripts");
   cmd->add_option("gcode", args->gcode_path,
                   "The G-code to check and edit in place (slicers pass it last)")
       ->required();
@@ -197,13 +200,14 @@ void add_postprocess_command(CLI::App& app, CommandContext& context) {
       "then beside $SLIC3R_PP_OUTPUT_NAME)");
   cmd->add_option("--filament-diameter", args->filament_diameter_mm,
                   "Filament diameter, mm (default: the G-code's, then $SLIC3R_FILAMENT_DIAMETER; "
-                  "Cura needs it)")
+                  "Cura's G-code without one: 2.85)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--check-only", args->check_only, "Report on stdout, never edit the file");
   cmd->add_flag("--no-correct", args->no_correct,
                 "Write the report but never change the extrusion");
-  cmd->add_option("--max-off-axis", args->max_off_axis_mm,
-                  "Reject when the centre of mass stays further off the axis than this, mm")
+  cmd->add_option("--max-lean", args->max_lean_deg,
+                  "Reject (exit 5, file unchanged) a toy that rights itself but rests leaning "
+                  "more than this, degrees")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_flag("--json", args->json, "Print the report as JSON on stdout");

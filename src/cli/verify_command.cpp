@@ -1,6 +1,7 @@
 // rolypoly verify toy.gcode [--design DIR/design.json]: what the sliced toy really is —
-// mass, centre of mass and inertia of U and L from the extrusion, registered to the
-// design's frame, sparse infill per design region against the design, and the verdict.
+// U and L found in the G-code by their outer walls, every deposit attributed to the part under
+// the nozzle, mass, centre of mass and inertia of each, sparse infill per design region, and
+// the verdict; a G-code that does not print the design is refused with its cause (exit 3).
 
 #include <fmt/core.h>
 
@@ -26,6 +27,7 @@ struct VerifyArgs {
   std::string gcode_path;
   std::string design_path;
   std::optional<double> filament_diameter_mm;
+  double max_lean_deg = 1.5;
   bool json = false;
   bool quiet = false;
 };
@@ -70,24 +72,52 @@ void print_part(const char* name, const verify::PartMeasure& part, double design
       m.inertia_g_mm2(2, 2));
 }
 
+ordered_json fit_json(const verify::PartFit& f) {
+  return {{"translation_mm", vec_json(f.toy_to_plate.translation_mm)},
+          {"yaw_deg", f.yaw_deg},
+          {"yaw_observed", f.yaw_observed},
+          {"outer_wall_rms_mm", f.rms_mm},
+          {"outer_wall_inset_mm", f.wall_inset_mm},
+          {"outer_wall_off_mesh_fraction", f.far_fraction},
+          {"fit_points", f.points},
+          {"object_labels", f.object_labels},
+          {"moved_from_design_plate_mm", f.moved_from_guess_mm},
+          {"turned_from_design_plate_deg", f.turned_from_guess_deg}};
+}
+
+ordered_json part_json(const verify::PartMeasure& part, double designed_mass_g,
+                       const Vec3& designed_com) {
+  ordered_json j = mass_json(part.mass);
+  j["designed_mass_g"] = designed_mass_g;
+  j["designed_center_of_mass_mm"] = vec_json(designed_com);
+  j["placement"] = fit_json(part.fit);
+  j["retracted_over_it_mm"] = part.retracted_mm;
+  j["unretracted_over_it_mm"] = part.unretracted_mm;
+  ordered_json labels = ordered_json::object();
+  for (const auto& [label, v] : part.volume_by_object_label_mm3)
+    labels[label.empty() ? "(no object label)" : label] = v;
+  j["volume_by_object_label_mm3"] = labels;
+  return j;
+}
+
 void run(const VerifyArgs& args, CommandContext& context) {
   Terminal terminal(detect_terminal(args.quiet));
   const std::filesystem::path dpath = design_file(args);
-  auto design = record::read_design_record(dpath);
+  auto design = verify::load_design(dpath);
   if (!design) {
     terminal.error(design.error(), "give --design DIR/design.json as written by rolypoly design");
     context.exit_code = kExitInput;
     return;
   }
-  gcode::ReadOptions options;
+  verify::VerifyOptions options;
   options.filament_diameter_mm = args.filament_diameter_mm;
-  options.bead_below_nozzle = true;
+  options.max_lean_deg = args.max_lean_deg;
   auto report = verify::verify_print(args.gcode_path, *design, options, terminal.progress());
   terminal.finish_progress();
   if (!report) {
     const Error& e = report.error();
-    terminal.error(e, e.code == ErrorCode::kInvalidArgument && !args.filament_diameter_mm
-                          ? "for Cura's G-code give --filament-diameter (2.85 or 1.75)"
+    terminal.error(e, e.code == ErrorCode::kInvalidArgument
+                          ? "the G-code was not judged: it must print this design"
                           : "give the G-code sliced from this design's toy.3mf");
     context.exit_code = e.code == ErrorCode::kInvalidArgument ? kExitInput : exit_code_for(e.code);
     if (context.exit_code == kExitOk) context.exit_code = kExitInput;
@@ -96,37 +126,43 @@ void run(const VerifyArgs& args, CommandContext& context) {
   for (const std::string& w : report->extrusion.warnings) terminal.warning(w);
   const verify::VerifyReport& r = *report;
   const design::ToyCheck& c = r.check;
-  const design::ToyCheck& designed = design->result.check;
-  const record::PartMass base_plastic = record::base_plastic(*design);
+  const verify::VerdictSummary& v = r.verdict;
+  const record::DesignRecord& rec = design->record;
+  const design::ToyCheck& designed = rec.result.check;
+  const record::PartMass base_plastic = record::base_plastic(rec);
   const double designed_total = designed.upper.mass_g + designed.base.mass_g;
+  const double density_g_cm3 = rec.settings.material.density_g_cm3;
   if (args.json) {
     ordered_json j;
     j["gcode"] = args.gcode_path;
     j["design"] = dpath.string();
+    j["design_hash"] = design->hash;
     j["slicer"] = r.extrusion.slicer;
     j["filament_diameter_mm"] = r.extrusion.filament_diameter_mm;
+    j["filament_diameter_source"] = r.extrusion.filament_diameter_source;
+    j["layer_height_mm"] = r.layer_height_mm;
     j["registration"] = r.registration;
     j["frame"] = "toy: z up, floor z = 0, base vertex at the origin, mm";
-    j["upper"] = mass_json(r.upper.mass);
-    j["upper"]["designed_mass_g"] = designed.upper.mass_g;
-    j["upper"]["designed_center_of_mass_mm"] = vec_json(designed.upper.center_of_mass_mm);
-    j["base"] = mass_json(r.base.mass);
+    j["upper"] = part_json(r.upper, designed.upper.mass_g, designed.upper.center_of_mass_mm);
     // L's plastic: a weight in its pocket is not in the G-code.
-    j["base"]["designed_mass_g"] = base_plastic.mass_g;
-    j["base"]["designed_center_of_mass_mm"] = vec_json(base_plastic.center_of_mass_mm);
+    j["base"] = part_json(r.base, base_plastic.mass_g, base_plastic.center_of_mass_mm);
     j["toy"] = mass_json(c.whole);
     j["toy"]["designed_mass_g"] = designed_total;
     j["toy"]["designed_center_of_mass_mm"] = vec_json(designed.whole.center_of_mass_mm);
     j["excluded"] = {{"volume_mm3", r.extrusion.excluded_total.volume.zeroth},
-                     {"mass_g", r.extrusion.excluded_total.volume.zeroth *
-                                    design->settings.material.density_g_cm3 / 1000.0}};
+                     {"mass_g", r.extrusion.excluded_total.volume.zeroth * density_g_cm3 / 1000.0},
+                     {"retracted_mm", r.excluded_retracted_mm}};
     ordered_json classes = ordered_json::object();
     for (std::size_t k = 0; k < gcode::kFeatureClassCount; ++k) {
       const auto cls = static_cast<gcode::FeatureClass>(k);
-      if (gcode::is_model(cls) || r.extrusion.by_class[k].moves == 0) continue;
+      if (r.extrusion.by_class[k].moves == 0) continue;
       classes[std::string(gcode::to_string(cls))] = r.extrusion.by_class[k].volume.zeroth;
     }
     j["excluded"]["by_class_mm3"] = classes;
+    ordered_json features = ordered_json::object();
+    for (const auto& [label, vol] : r.excluded_by_feature_mm3)
+      features[label.empty() ? "(no label)" : label] = vol;
+    j["excluded"]["by_feature_label_mm3"] = features;
     ordered_json regions = ordered_json::array();
     for (const verify::RegionCheck& rc : r.regions)
       regions.push_back({{"nominal_infill_percent", rc.nominal_percent},
@@ -136,34 +172,44 @@ void run(const VerifyArgs& args, CommandContext& context) {
     j["regions"] = regions;
     j["regions_note"] = "sparse infill only: the design does not share the shell out among regions";
     j["upper_sparse_outside_regions_mm3"] = r.upper_sparse_outside_regions_mm3;
-    j["verdict"] = {{"balance", design::to_string(c.balance)},
+    j["verdict"] = {{"verdict", std::string(verify::to_string(v.verdict))},
+                    {"line", v.line()},
+                    {"balance", design::to_string(c.balance)},
                     {"rights_itself", c.rights_itself()},
+                    {"leans", v.verdict == verify::Verdict::kLeans},
                     {"righting_height_mm", c.righting_height_mm},
                     {"margin_mm", c.margin_mm},
                     {"margin_ratio", c.margin_ratio},
                     {"off_axis_mm", c.off_axis_mm},
                     {"lean_deg", c.lean_deg},
+                    {"max_lean_deg", v.max_lean_deg},
                     {"swing_amplitude_deg", c.amplitude_deg}};
     j["notes"] = r.notes;
     fmt::print("{}\n", j.dump(2));
   } else {
     fmt::print("rolypoly verify: {}\n", args.gcode_path);
-    fmt::print("  slicer {}, filament {:.2f} mm; registered by {}\n",
+    fmt::print("  slicer {}, filament {:.2f} mm ({}), {:.2f} mm layers\n",
                r.extrusion.slicer.empty() ? "unknown" : r.extrusion.slicer,
-               r.extrusion.filament_diameter_mm, r.registration);
+               r.extrusion.filament_diameter_mm, r.extrusion.filament_diameter_source,
+               r.layer_height_mm);
+    fmt::print("  found by {}\n", r.registration);
     print_part("U", r.upper, designed.upper.mass_g, designed.upper.center_of_mass_mm);
     print_part("L", r.base, base_plastic.mass_g, base_plastic.center_of_mass_mm);
     fmt::print(
-        "  toy   {:>8.3f} g (designed {:.3f} g, {:+.1f} %), centre of mass ({:.2f}, {:.2f}, "
-        "{:.2f}) mm (designed ({:.2f}, {:.2f}, {:.2f}))\n",
+        "  toy   {:>8.3f} g (designed {:.3f} g, {:+.1f} %), centre of mass ({:.3f}, {:.3f}, "
+        "{:.3f}) mm (designed ({:.2f}, {:.2f}, {:.2f}))\n",
         c.whole.mass_g, designed_total, 100.0 * (c.whole.mass_g / designed_total - 1.0),
         c.whole.center_of_mass_mm.x(), c.whole.center_of_mass_mm.y(), c.whole.center_of_mass_mm.z(),
         designed.whole.center_of_mass_mm.x(), designed.whole.center_of_mass_mm.y(),
         designed.whole.center_of_mass_mm.z());
-    fmt::print("  excluded (skirt, brim, support, purge, start code) {:.1f} mm³, {:.3f} g\n",
+    std::string excluded;
+    for (const auto& [label, vol] : r.excluded_by_feature_mm3)
+      excluded += fmt::format("{}{} {:.1f} mm³", excluded.empty() ? "" : ", ",
+                              label.empty() ? "(no label)" : label, vol);
+    fmt::print("  excluded (on neither part) {:.1f} mm³, {:.3f} g{}{}\n",
                r.extrusion.excluded_total.volume.zeroth,
-               r.extrusion.excluded_total.volume.zeroth * design->settings.material.density_g_cm3 /
-                   1000.0);
+               r.extrusion.excluded_total.volume.zeroth * density_g_cm3 / 1000.0,
+               excluded.empty() ? "" : ": ", excluded);
     fmt::print("  sparse infill per design region (the shell is not predicted per region):\n");
     for (const verify::RegionCheck& rc : r.regions)
       fmt::print("    {:>5.1f} %  predicted {:>9.1f} mm³  deposited {:>9.1f} mm³  ratio {:.3f}\n",
@@ -175,8 +221,13 @@ void run(const VerifyArgs& args, CommandContext& context) {
         c.righting_height_mm, c.margin_mm, c.margin_ratio, c.off_axis_mm, c.lean_deg,
         c.amplitude_deg);
     for (const std::string& note : r.notes) fmt::print("  note    {}\n", note);
-    fmt::print("  verdict {}\n", design::to_string(c.balance));
+    fmt::print("  verdict {}\n", v.line());
   }
+  if (v.verdict == verify::Verdict::kLeans)
+    terminal.warning(
+        fmt::format("the toy rights itself but rests leaning {:.2f}° (more than "
+                    "--max-lean {:.2f}°): its centre of mass is {:.3f} mm off the axis",
+                    v.lean_deg, v.max_lean_deg, v.off_axis_mm));
   context.exit_code = c.rights_itself() ? kExitOk : kExitNotSelfRighting;
 }
 
@@ -186,13 +237,22 @@ void add_verify_command(CLI::App& app, CommandContext& context) {
   auto args = std::make_shared<VerifyArgs>();
   auto* cmd = app.add_subcommand(
       "verify",
-      "Check a sliced toy: mass, centre of mass and inertia of U and L from the G-code, sparse "
-      "infill per design region, and whether the printed toy rights itself (exit 5 if not)");
+      "Check a sliced toy: find U and L in the G-code, attribute every deposit to the part under "
+      "the nozzle, report mass, centre of mass and inertia, sparse infill per design region, and "
+      "whether the printed toy rights itself (exit 5 if not); a G-code that does not print the "
+      "design exits 3 with the cause");
   cmd->add_option("gcode", args->gcode_path, "G-code sliced from the design's 3MF")->required();
   cmd->add_option("--design", args->design_path,
                   "design.json or its folder (default: design.json next to the G-code)");
   cmd->add_option("--filament-diameter", args->filament_diameter_mm,
-                  "filament diameter in mm; overrides the file's (Cura: 2.85 unless told)");
+                  "filament diameter in mm; overrides the file's (default: the G-code's; Cura's "
+                  "G-code without one: 2.85)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--max-lean", args->max_lean_deg,
+                  "rest lean in degrees above which the verdict is \"rights itself but leans\" "
+                  "(a warning)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_flag("--json", args->json, "print a JSON report on stdout");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress bar or warnings");
   cmd->callback([args, &context] { run(*args, context); });

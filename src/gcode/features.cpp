@@ -117,4 +117,10 @@ FeatureClass classify_feature(std::string_view label) {
 
 bool is_known_feature(std::string_view label) { return label.empty() || find(label) != nullptr; }
 
+bool is_outer_wall(std::string_view label) {
+  for (std::string_view l : {"external perimeter", "outer wall", "wall-outer", "outer perimeter"})
+    if (equal_ignoring_case(label, l)) return true;
+  return false;
+}
+
 }  // namespace rolypoly::gcode

@@ -42,4 +42,8 @@ FeatureClass classify_feature(std::string_view label);
 // Whether classify_feature knows the label (kOtherModel by default otherwise).
 bool is_known_feature(std::string_view label);
 
+// The outermost wall, which follows the part's outline: PrusaSlicer's "External perimeter",
+// OrcaSlicer's "Outer wall", Cura's "WALL-OUTER", Simplify3D's "outer perimeter".
+bool is_outer_wall(std::string_view label);
+
 }  // namespace rolypoly::gcode

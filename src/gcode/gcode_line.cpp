@@ -326,4 +326,23 @@ GcodeLine parse_gcode_line(std::string_view text) {
   return out;
 }
 
+void parse_gcode_line(std::string_view text, GcodeLine& out) {
+  out.kind = LineKind::kEmpty;
+  out.letter = 0;
+  out.number = -1;
+  out.subcode = -1;
+  out.line_number.reset();
+  out.checksum.reset();
+  out.checksum_ok = false;
+  out.comment = {};
+  out.text = {};
+  out.name = {};
+  out.error = nullptr;
+  out.error_column = 0;
+  out.present = 0;
+  out.numeric = 0;
+  Parser p{text, out};
+  p.parse();
+}
+
 }  // namespace rolypoly::gcode

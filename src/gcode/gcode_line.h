@@ -66,4 +66,8 @@ struct GcodeLine {
 // are read as upper case; parenthesised comments are skipped. Values are finite.
 GcodeLine parse_gcode_line(std::string_view text);
 
+// The same into `out`, reused line after line: every field is reset except `values`, whose
+// entries are only meaningful where `numeric` says so.
+void parse_gcode_line(std::string_view text, GcodeLine& out);
+
 }  // namespace rolypoly::gcode

@@ -110,9 +110,10 @@ Error Interpreter::error(std::string message) const {
   return make_error(ErrorCode::kParse, std::move(message), fmt::format("line {}", lines_));
 }
 
-Status Interpreter::feed(std::string_view text) {
+Status Interpreter::feed(std::string_view text) { return feed(parse_gcode_line(text)); }
+
+Status Interpreter::feed(const GcodeLine& g) {
   ++lines_;
-  const GcodeLine g = parse_gcode_line(text);
   switch (g.kind) {
     case LineKind::kEmpty:
       if (!g.comment.empty()) comment(g.comment);
@@ -175,6 +176,7 @@ void Interpreter::comment(std::string_view c) {
       if (starts_with(c, "MATERIAL:")) {
         if (auto v = leading_number(c.substr(9)); v && *v > 0 && *v != 6666) {
           info_.footer_filament_cm3 = *v / 1000.0;
+          info_.cura_material_volume_mm3 = *v;
         }
       }
       return;
@@ -183,8 +185,34 @@ void Interpreter::comment(std::string_view c) {
         ++info_.layer_changes;
       } else if (starts_with(c, "LAYER:")) {
         ++info_.layer_markers;
+      } else if (starts_with(c, "Layer height:")) {  // Cura's header
+        if (auto v = leading_number(c.substr(13)); v && *v > 0 && *v < 10)
+          info_.layer_height_mm = *v;
       }
       return;
+    case 'S':
+      // Cura's GUI appends its settings, serialised and cut into ;SETTING_3 lines.
+      if (starts_with(c, "SETTING_3 ")) {
+        constexpr std::size_t kMaxSettings = std::size_t{1} << 20;
+        if (cura_settings_.size() < kMaxSettings) cura_settings_.append(c.substr(10));
+        if (info_.cura_material_diameter_mm) return;
+        const std::size_t at = cura_settings_.find("material_diameter = ");
+        if (at == std::string::npos) return;
+        const std::string_view rest = std::string_view(cura_settings_).substr(at + 20);
+        // The number is complete once the escaped line break after it has arrived.
+        const std::size_t end = rest.find('\\');
+        if (end == std::string_view::npos) return;
+        if (auto v = leading_number(rest.substr(0, end)); v && *v > 0 && *v < 10)
+          info_.cura_material_diameter_mm = *v;
+        return;
+      }
+      break;
+    case 'E':
+      if (starts_with(c, "EXTRUDER_TRAIN.0.MATERIAL.VOLUME_USED:")) {  // Griffin, mm³
+        if (auto v = leading_number(c.substr(38)); v && *v > 0) info_.cura_material_volume_mm3 = *v;
+        return;
+      }
+      break;
     case 'G':
       if (starts_with(c, "Generated with ") && info_.slicer.empty()) {
         info_.slicer = std::string(trim(c.substr(15)));
@@ -236,6 +264,15 @@ void Interpreter::comment(std::string_view c) {
         v && *v > 0 && *v < 100) {
       info_.filament_diameter_mm = *v;
     }
+    return;
+  }
+  if (starts_with(c, "layer_height =")) {  // PrusaSlicer's config: global, not per object
+    if (!info_.layer_height_mm)
+      if (auto v = leading_number(c.substr(14)); v && *v > 0 && *v < 10) info_.layer_height_mm = *v;
+    return;
+  }
+  if (starts_with(c, "rolypoly: design_hash = ")) {
+    info_.rolypoly_design_hash = std::string(trim(c.substr(24)));
     return;
   }
   if (starts_with(c, "use_volumetric_e =")) {
@@ -317,6 +354,11 @@ Status Interpreter::command(const GcodeLine& g) {
         return ok_status();
     }
   }
+  if (g.letter == 'T') {
+    if (g.number >= 0 && static_cast<std::size_t>(g.number) < drawn_back_.size())
+      tool_ = static_cast<std::size_t>(g.number);
+    return ok_status();
+  }
   if (g.letter == 'M') {
     switch (g.number) {
       case 82:
@@ -350,16 +392,33 @@ Status Interpreter::command(const GcodeLine& g) {
 
 // Pushes one straight piece through the extrusion rules: deposit when E grows with XY
 // travel, prime when it grows without, wipe when it shrinks while moving, else retract.
+// A refill is counted in the mode of the E that refills: a file that switches between linear
+// and volumetric E while retracted (none known) would mix the two.
 void Interpreter::segment(const Vec3& from, const Vec3& to, double de, bool xy_travel) {
   const bool vol = volumetric();
+  // E words have 5 decimals at most: differences below this are rounding, not filament.
+  constexpr double kDust = 1e-9;
+  double& owed = vol ? drawn_back_[tool_].volumetric : drawn_back_[tool_].linear;
   if (de > 0.0) {
-    if (xy_travel) {
-      sink_.deposit(from, to, de, vol);
-    } else {
-      events_.primed.add(de, vol);
+    const double refill = std::min(owed, de);
+    if (refill > 0.0) {
+      owed -= refill;
+      if (owed < kDust) owed = 0.0;
+      events_.primed.add(refill, vol);
       ++events_.primes;
+      sink_.unretract(from, refill, vol);
+    }
+    const double rest = de - refill;
+    if (rest <= kDust) return;
+    if (xy_travel) {
+      sink_.deposit(from, to, rest, vol);
+    } else {
+      events_.blobbed.add(rest, vol);
+      ++events_.blobs;
+      sink_.deposit(to, to, rest, vol);
     }
   } else if (de < 0.0) {
+    owed -= de;
     if (xy_travel || from.z() != to.z()) {
       events_.wiped.add(-de, vol);
       ++events_.wipes;
@@ -367,6 +426,7 @@ void Interpreter::segment(const Vec3& from, const Vec3& to, double de, bool xy_t
       events_.retracted.add(-de, vol);
       ++events_.retracts;
     }
+    sink_.retract(from, to, -de, vol);
   }
 }
 

@@ -13,6 +13,7 @@
 // M486 S, EXCLUDE_OBJECT_START/END), layer markers, time estimates, footers and the
 // trailing config of PrusaSlicer/OrcaSlicer.
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -34,12 +35,15 @@ struct EAmount {
   void add(double e, bool is_volumetric) { (is_volumetric ? volumetric : linear) += e; }
 };
 
-// Extruder motion that deposits nothing on the part.
+// Extruder motion that deposits nothing on the part. Filament drawn back (a retraction or a
+// wipe) leaves the nozzle short by that much; the positive E that follows first refills it
+// (an unretraction: `primed`) and deposits only what goes beyond (docs/gcode_attribution.md).
 struct ExtruderEvents {
   EAmount retracted;  // negative E without travel (amounts positive)
-  EAmount primed;     // positive E without XY travel
+  EAmount primed;     // positive E refilling what was drawn back (unretraction)
   EAmount wiped;      // negative E on a moving segment (amounts positive)
-  std::size_t retracts = 0, primes = 0, wipes = 0;
+  EAmount blobbed;    // positive E beyond the refill without XY travel: deposited at a point
+  std::size_t retracts = 0, primes = 0, wipes = 0, blobs = 0;
   std::size_t firmware_retracts = 0, firmware_unretracts = 0;  // G10 / G11
 };
 
@@ -56,14 +60,30 @@ struct FileInfo {
   std::optional<double> footer_filament_cm3;   // ; filament used [cm3], ;MATERIAL: (mm³/1000)
   std::size_t layer_changes = 0;               // ;LAYER_CHANGE
   std::size_t layer_markers = 0;               // ;LAYER:n
+  std::optional<double> layer_height_mm;       // Cura's ;Layer height:, PrusaSlicer's config
+  // Cura's own statement of the filament: its settings block (;SETTING_3, written by the GUI)
+  // naming material_diameter, or a material volume (UltiGCode ;MATERIAL:, Griffin's
+  // ;EXTRUDER_TRAIN.0.MATERIAL.VOLUME_USED:) with ;Filament used: (length).
+  std::optional<double> cura_material_diameter_mm;
+  std::optional<double> cura_material_volume_mm3;
+  std::string rolypoly_design_hash;  // "; rolypoly: design_hash = ..." of a postprocess block
 };
 
 class ExtrusionSink {
  public:
   virtual ~ExtrusionSink() = default;
-  // A straight deposit from `from` to `to` (mm, |to − from| in XY > 0) of `e` > 0 E units,
-  // filament mm or, when `volumetric`, mm³.
+  // A straight deposit from `from` to `to` (mm) of `e` > 0 E units, filament mm or, when
+  // `volumetric`, mm³. `from` == `to` in XY for a blob (positive E beyond a refill, no XY
+  // travel), deposited at that point.
   virtual void deposit(const Vec3& from, const Vec3& to, double e, bool volumetric) = 0;
+  // Extruder motion that deposits nothing, where the nozzle is: a retraction (`e` > 0 drawn
+  // back, with `from` == `to` unless it is a wipe) and an unretraction (`e` > 0 refilled).
+  virtual void retract(const Vec3& from, const Vec3& to, double e, bool volumetric) {
+    (void)from, (void)to, (void)e, (void)volumetric;
+  }
+  virtual void unretract(const Vec3& at, double e, bool volumetric) {
+    (void)at, (void)e, (void)volumetric;
+  }
 };
 
 struct InterpreterOptions {
@@ -78,6 +98,8 @@ class Interpreter {
   // One line without its terminator. Errors (malformed syntax, a motion command with a
   // bad parameter, an arc without centre) have `where` = "line N"; the state is unchanged.
   Status feed(std::string_view line);
+  // The same for a line already parsed (parse_gcode_line; its views must still be valid).
+  Status feed(const GcodeLine& parsed);
 
   const Vec3& position_mm() const { return position_; }  // frame before any G92
   double logical_e() const { return e_; }
@@ -119,6 +141,11 @@ class Interpreter {
   bool inches_ = false;
   int plane_ = 17;
   bool m200_volumetric_ = false;
+  // Filament retracted or wiped and not yet refilled, per tool (T0…T15): a tool change
+  // retracts one filament and primes another.
+  std::array<EAmount, 16> drawn_back_{};
+  std::size_t tool_ = 0;
+  std::string cura_settings_;  // ;SETTING_3 text, up to a limit
   bool flavor_volumetric_ = false;
   std::string feature_, object_;
   std::uint64_t labels_version_ = 0;

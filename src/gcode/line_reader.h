@@ -10,6 +10,7 @@
 
 #include "core/progress.h"
 #include "core/result.h"
+#include "gcode/gcode_line.h"
 
 namespace rolypoly::gcode {
 
@@ -30,6 +31,23 @@ using LineFn = std::function<Status(std::string_view line, std::size_t line_no)>
 Status read_lines(const std::filesystem::path& path, const LineLimits& limits,
                   const LineFn& on_line, const ProgressFn& progress = {},
                   std::size_t* truncated_lines = nullptr);
+
+// A line split and parsed ahead: its text (no terminator), 1-based number and parse.
+struct ParsedLine {
+  std::string_view text;
+  std::size_t number = 0;
+  GcodeLine parsed;
+};
+// Called once a line, in order. The views are valid during the call only.
+using ParsedLineFn = std::function<Status(const ParsedLine& line)>;
+
+// read_lines with the reading, splitting and parsing (parse_gcode_line) on a second thread,
+// handed over in batches of lines, so that the caller's thread only interprets. The same
+// limits, errors and progress (reported from the reading thread); memory: read_lines' plus a
+// few batches of parsed lines (about 10 MB).
+Status read_parsed_lines(const std::filesystem::path& path, const LineLimits& limits,
+                         const ParsedLineFn& on_line, const ProgressFn& progress = {},
+                         std::size_t* truncated_lines = nullptr);
 
 // The same rules over text already in memory.
 Status split_lines(std::string_view text, const LineLimits& limits, const LineFn& on_line,

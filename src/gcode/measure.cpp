@@ -199,6 +199,8 @@ class Measurer final : public ExtrusionSink {
     r.non_depositing.retracted_mm = conv.filament_mm(ev.retracted.linear, ev.retracted.volumetric);
     r.non_depositing.primed_mm = conv.filament_mm(ev.primed.linear, ev.primed.volumetric);
     r.non_depositing.wiped_mm = conv.filament_mm(ev.wiped.linear, ev.wiped.volumetric);
+    r.non_depositing.blobbed_mm = conv.filament_mm(ev.blobbed.linear, ev.blobbed.volumetric);
+    r.non_depositing.blobs = ev.blobs;
     r.non_depositing.retracts = ev.retracts;
     r.non_depositing.primes = ev.primes;
     r.non_depositing.wipes = ev.wipes;
@@ -341,9 +343,8 @@ Result<ExtrusionReport> measure(const ReadOptions& options, std::string_view nam
   std::size_t truncated = 0;
   Status s = read(
       limits,
-      [&](std::string_view line, std::size_t line_no) -> Status {
-        (void)line_no;
-        Status fed = interpreter.feed(line);
+      [&](const ParsedLine& line) -> Status {
+        Status fed = interpreter.feed(line.parsed);
         if (!fed.ok()) return fed;
         if (const Error* e = measurer.error()) {
           Error copy = *e;
@@ -384,16 +385,27 @@ FeatureTotals model_sum(const ClassTotals& totals) {
 Result<ExtrusionReport> measure_gcode(const std::filesystem::path& path, const ReadOptions& options,
                                       const ProgressFn& progress) {
   const std::string name = path.string();
-  return measure(options, name, [&](const LineLimits& limits, const LineFn& fn, std::size_t* t) {
-    return read_lines(path, limits, fn, progress, t);
-  });
+  return measure(options, name,
+                 [&](const LineLimits& limits, const ParsedLineFn& fn, std::size_t* t) {
+                   return read_parsed_lines(path, limits, fn, progress, t);
+                 });
 }
 
 Result<ExtrusionReport> measure_gcode_text(std::string_view gcode, const ReadOptions& options,
                                            std::string_view name) {
-  return measure(options, name, [&](const LineLimits& limits, const LineFn& fn, std::size_t* t) {
-    return split_lines(gcode, limits, fn, t);
-  });
+  return measure(options, name,
+                 [&](const LineLimits& limits, const ParsedLineFn& fn, std::size_t* t) {
+                   ParsedLine parsed;
+                   return split_lines(
+                       gcode, limits,
+                       [&](std::string_view text, std::size_t number) {
+                         parsed.text = text;
+                         parsed.number = number;
+                         parse_gcode_line(text, parsed.parsed);
+                         return fn(parsed);
+                       },
+                       t);
+                 });
 }
 
 RegionClassifier box_classifier(std::vector<RegionBox> boxes) {

@@ -43,6 +43,10 @@ using ClassTotals = std::array<FeatureTotals, kFeatureClassCount>;  // index: Fe
 struct NonDepositing {
   double retracted_mm = 0.0, primed_mm = 0.0, wiped_mm = 0.0;
   std::size_t retracts = 0, primes = 0, wipes = 0;
+  // Positive E beyond the refill of a retraction, without XY travel: deposited at a point
+  // (counted in the totals above as well, under its labels).
+  double blobbed_mm = 0.0;
+  std::size_t blobs = 0;
   std::size_t firmware_retracts = 0, firmware_unretracts = 0;  // G10 / G11 (amounts unknown)
 };
 

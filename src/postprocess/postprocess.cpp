@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
 
 #include "core/atomic_file.h"
@@ -24,10 +25,17 @@ double filament_area_mm2(const verify::VerifyReport& r) {
   return d > 0 ? std::numbers::pi * d * d / 4.0 : 0.0;
 }
 
-mass::Moments toy_moments_g(const design::ToyCheck& c) {
+// The moments the correction aims with (g, g·mm, toy frame): the toy's mass and height, and
+// sideways U's moment with L's only when L's turn is known (a solid of revolution is glued at
+// any turn: U alone can be brought onto the axis).
+mass::Moments toy_moments_g(const verify::VerifyReport& r) {
+  const design::ToyCheck& c = r.check;
   mass::Moments m;
   m.zeroth = c.whole.mass_g;
   m.first = c.whole.mass_g * c.whole.center_of_mass_mm;
+  Vec2 sideways = c.upper.mass_g * c.upper.center_of_mass_mm.head<2>();
+  if (r.base.fit.yaw_observed) sideways += c.base.mass_g * c.base.center_of_mass_mm.head<2>();
+  m.first.head<2>() = sideways;
   return m;
 }
 
@@ -127,21 +135,28 @@ std::string vec_text(const Vec3& v) {
   return fmt::format("({:.2f}, {:.2f}, {:.2f}) mm", v.x(), v.y(), v.z());
 }
 
-ReportEntries report_entries(const verify::VerifyReport& r, const record::DesignRecord& design,
-                             const PostprocessOptions& options, const std::string& correction,
-                             bool rights_itself) {
+ReportEntries report_entries(const verify::VerifyReport& r, const verify::Design& design,
+                             const PostprocessOptions& options, const std::string& correction) {
   const design::ToyCheck& c = r.check;
-  const double designed = design.result.check.upper.mass_g + design.result.check.base.mass_g;
+  const record::DesignRecord& rec = design.record;
+  const double designed = rec.result.check.upper.mass_g + rec.result.check.base.mass_g;
   return {
-      {"verdict", rights_itself ? "rights itself" : "would NOT right itself"},
+      {"verdict", r.verdict.line()},
       {"design", options.design_label},
+      {"design_hash", design.hash},
       {"slicer", r.extrusion.slicer.empty() ? "unknown" : r.extrusion.slicer},
+      {"found",
+       fmt::format("U at ({:.2f}, {:.2f}) mm turned {:.1f}°, L at ({:.2f}, {:.2f}) mm; "
+                   "outer walls {:.3f} / {:.3f} mm rms from the meshes",
+                   r.upper_to_plate.translation_mm.x(), r.upper_to_plate.translation_mm.y(),
+                   r.upper.fit.yaw_deg, r.base_to_plate.translation_mm.x(),
+                   r.base_to_plate.translation_mm.y(), r.upper.fit.rms_mm, r.base.fit.rms_mm)},
       {"mass", fmt::format("{:.2f} g (designed {:.2f} g)", c.whole.mass_g, designed)},
       {"centre_of_mass", fmt::format("{} (designed {})", vec_text(c.whole.center_of_mass_mm),
-                                     vec_text(design.result.check.whole.center_of_mass_mm))},
+                                     vec_text(rec.result.check.whole.center_of_mass_mm))},
       {"off_axis", fmt::format("{:.3f} mm", c.off_axis_mm)},
       {"margin", fmt::format("{:.2f} mm (2a·c_M = {:.3f}, design limit {:.3f})", c.margin_mm,
-                             c.margin_ratio, design.settings.margin_limit)},
+                             c.margin_ratio, rec.settings.margin_limit)},
       {"lean", fmt::format("{:.2f} degrees", c.lean_deg)},
       {"amplitude", fmt::format("{:.2f} degrees", c.amplitude_deg)},
       {"correction", correction},
@@ -163,19 +178,38 @@ Error write_failure(Error e) {
 }  // namespace
 
 Result<PostprocessResult> postprocess_gcode(const std::filesystem::path& gcode,
-                                            const record::DesignRecord& design,
+                                            const verify::Design& design,
                                             const PostprocessOptions& options,
                                             const ProgressFn& progress) {
+  const record::DesignRecord& rec = design.record;
   PostprocessResult result;
   Result<BlockScan> scan = scan_block(gcode);
   if (!scan) return scan.error();
   if (scan->entries) {
     const std::optional<std::string> stored = entry(*scan->entries, "body_hash");
+    const std::optional<std::string> stored_design = entry(*scan->entries, "design_hash");
     if (stored && *stored == BodyHash::text(scan->body_hash)) {
+      if (stored_design && !design.hash.empty() && *stored_design != design.hash)
+        return make_error(ErrorCode::kInvalidArgument,
+                          fmt::format("this G-code was post-processed for another design (its "
+                                      "report names design {}, this design is {}): slice this "
+                                      "design's toy.3mf again",
+                                      *stored_design, design.hash),
+                          gcode.string());
       result.outcome = Outcome::kAlreadyProcessed;
       result.entries = *scan->entries;
       const std::optional<std::string> verdict = entry(result.entries, "verdict");
-      result.rights_itself = verdict && *verdict == "rights itself";
+      result.verdict_line = verdict.value_or("");
+      // Judged again against this run's allowed lean: the block only stores the lean.
+      const std::optional<std::string> lean = entry(result.entries, "lean");
+      const double lean_deg = lean ? std::strtod(lean->c_str(), nullptr) : 90.0;
+      result.rights_itself = verdict && verdict->rfind("rights itself", 0) == 0 &&
+                             lean_deg <= options.verify.max_lean_deg;
+      if (verdict && verdict->rfind("rights itself", 0) == 0 && !result.rights_itself)
+        result.problem = fmt::format(
+            "the printed toy rights itself but leans {:.2f}° at rest, more than --max-lean "
+            "{:.2f}° (measured when the report was written)",
+            lean_deg, options.verify.max_lean_deg);
       return result;
     }
     result.notes.push_back(
@@ -187,19 +221,19 @@ Result<PostprocessResult> postprocess_gcode(const std::filesystem::path& gcode,
         std::string(kWriteFailure) + "it is read-only (use --check-only to only report)",
         gcode.string());
 
-  auto before = verify::verify_print(gcode, design, options.read, progress);
+  auto before = verify::verify_print(gcode, design, options.verify, progress);
   if (!before) return before.error();
   result.before = std::move(*before);
   const verify::VerifyReport& b = *result.before;
-  const double a = design.base.shape.a_per_mm;
+  const double a = rec.base.shape.a_per_mm;
   result.height_limit_mm =
-      std::min(design.result.check.whole.center_of_mass_mm.z() + options.height_allowance_mm,
-               design.settings.margin_limit / (2.0 * a));
+      std::min(rec.result.check.whole.center_of_mass_mm.z() + options.height_allowance_mm,
+               rec.settings.margin_limit / (2.0 * a));
   const double z = b.check.whole.center_of_mass_mm.z();
   const bool needs = b.check.off_axis_mm > options.off_axis_trigger_mm ||
                      z > result.height_limit_mm || !b.check.rights_itself();
 
-  const UpperCells cells(design, b.upper_to_plate, b.base_to_plate);
+  const UpperCells cells(rec, b.upper_to_plate, b.base_to_plate);
   const double area = filament_area_mm2(b);
   std::string correction = "none needed";
   std::optional<AtomicFile> corrected;
@@ -211,8 +245,8 @@ Result<PostprocessResult> postprocess_gcode(const std::filesystem::path& gcode,
     CorrectionGoal goal;
     goal.max_change = options.max_change;
     goal.max_height_mm = result.height_limit_mm;
-    auto plan = plan_correction(toy_moments_g(b.check), *deposits,
-                                design.settings.material.density_g_cm3 / 1000.0, goal);
+    auto plan = plan_correction(toy_moments_g(b), *deposits,
+                                rec.settings.material.density_g_cm3 / 1000.0, goal);
     if (!plan) return plan.error();
     result.plan = std::move(*plan);
     const CorrectionPlan& p = *result.plan;
@@ -220,11 +254,10 @@ Result<PostprocessResult> postprocess_gcode(const std::filesystem::path& gcode,
       correction = "needed, but no sparse infill of U can move the centre of mass";
     } else {
       double lo = 1.0, hi = 1.0;
-      for (double s : p.scale) lo = std::min(lo, s), hi = std::max(hi, s);
+      for (double sc : p.scale) lo = std::min(lo, sc), hi = std::max(hi, sc);
       correction = fmt::format(
           "sparse infill of {} design cells scaled by {:.3f} to {:.3f} ({:+.2f} g); before: off "
-          "axis {:.3f} mm, "
-          "centre of mass height {:.2f} mm (limit {:.2f} mm)",
+          "axis {:.3f} mm, centre of mass height {:.2f} mm (limit {:.2f} mm)",
           p.cells_changed, lo, hi, p.material_change_g, b.check.off_axis_mm, z,
           result.height_limit_mm);
       if (!options.check_only) {
@@ -235,41 +268,61 @@ Result<PostprocessResult> postprocess_gcode(const std::filesystem::path& gcode,
             write_corrected(gcode, cells, area, p.scale, *corrected, corrected_hash, progress);
         if (!w.ok()) return w.error().code == ErrorCode::kIo ? write_failure(w.error()) : w.error();
         if (Status f = corrected->flush(); !f.ok()) return write_failure(f.error());
-        auto after = verify::verify_print(corrected->temp_path(), design, options.read, progress);
+        // Measured again by the same attribution, with the parts where they were found.
+        verify::VerifyOptions again = options.verify;
+        again.registration = std::pair{b.upper.fit, b.base.fit};
+        auto after = verify::verify_print(corrected->temp_path(), design, again, progress);
         if (!after) return after.error();
-        result.after = std::move(*after);
+        // Never worse: kept only if closer to the axis (or lower) and neither further off nor
+        // higher.
+        const design::ToyCheck& ca = after->check;
+        const double off0 = b.check.off_axis_mm, off1 = ca.off_axis_mm;
+        const double z1 = ca.whole.center_of_mass_mm.z();
+        const bool no_worse = off1 <= off0 + 1e-4 && z1 <= z + 1e-3;
+        const bool better = off1 < off0 - 1e-4 || z1 < z - 1e-3;
+        if (no_worse && better) {
+          result.after = std::move(*after);
+        } else {
+          result.outcome = Outcome::kNoGain;
+          correction = fmt::format(
+              "discarded: it would have left the toy {:.3f} mm off the axis (before {:.3f} mm) "
+              "with its centre of mass {:.2f} mm high (before {:.2f} mm); not better, so the "
+              "G-code is left as the slicer wrote it",
+              off1, off0, z1, z);
+          result.notes.push_back("the correction was " + correction);
+          corrected.reset();
+        }
       }
     }
   }
 
   const verify::VerifyReport& final_report = *result.final_report();
+  const verify::VerdictSummary& v = final_report.verdict;
+  result.verdict_line = v.line();
+  result.rights_itself = v.verdict == verify::Verdict::kRightsItself;
   const design::ToyCheck& c = final_report.check;
-  result.rights_itself = c.rights_itself() && c.off_axis_mm <= options.max_off_axis_mm;
-  if (!c.rights_itself()) {
+  if (v.verdict == verify::Verdict::kDoesNotRightItself) {
     result.problem = fmt::format(
-        "the printed toy would not right itself: its centre of mass is {:.2f} mm high, {:.2f} mm "
-        "above the "
-        "righting point {:.2f} mm{}. Re-design with a flatter base (rolypoly design --margin "
-        "{:.2f}) or slice with "
-        "the print profile the design assumed (perimeters, top/bottom layers, infill pattern)",
-        c.whole.center_of_mass_mm.z(), -c.margin_mm, c.righting_height_mm,
+        "the printed toy would not right itself ({}): its centre of mass is {:.2f} mm high, "
+        "{:.2f} mm above the righting point {:.2f} mm{}. Re-design with a flatter base "
+        "(rolypoly design --margin {:.2f}) or slice with the print profile the design assumed "
+        "(perimeters, top/bottom layers, infill pattern)",
+        v.line(), c.whole.center_of_mass_mm.z(), -c.margin_mm, c.righting_height_mm,
         options.correct ? ", even with the sparse infill corrected by up to ±15 %" : "",
-        std::max(0.5, design.settings.margin_limit - 0.1));
-  } else if (c.off_axis_mm > options.max_off_axis_mm) {
+        std::max(0.5, rec.settings.margin_limit - 0.1));
+  } else if (v.verdict == verify::Verdict::kLeans) {
     result.problem = fmt::format(
-        "the printed centre of mass is {:.3f} mm off the axis (more than {:.2f} mm, a rest lean of "
-        "{:.2f} "
-        "degrees){}. Slice with the settings the design assumed, or let rolypoly design --slicer "
-        "fit the "
-        "infill to this slicer",
-        c.off_axis_mm, options.max_off_axis_mm, c.lean_deg,
-        options.correct ? " even after correcting the sparse infill by up to ±15 %" : "");
+        "the printed toy {}{}. Slice with the settings the design assumed, or let rolypoly "
+        "design --slicer fit the infill to this slicer (or allow more with --max-lean)",
+        v.line(),
+        options.correct ? ", even after correcting the sparse infill by up to ±15 %" : "");
   }
-  result.entries = report_entries(final_report, design, options, correction, result.rights_itself);
+  result.entries = report_entries(final_report, design, options, correction);
   if (options.check_only) {
     result.outcome = Outcome::kChecked;
     return result;
   }
+  if (result.outcome == Outcome::kNoGain) return result;  // the slicer's file, byte for byte
   if (!result.rights_itself) {
     result.outcome = Outcome::kRejected;
     return result;  // `corrected` is discarded: the slicer's file stays as it was

@@ -4,21 +4,30 @@
 // constant memory). Figures, never pass/fail. Throughput is given per wall-clock second
 // and per second of this thread's CPU time: the machine may be shared.
 //
+// BM_GCodeAgainstWc puts `rolypoly gcode-stats` and `rolypoly verify` side by side with
+// `wc -l` on the same cached file, in one run (best of three wall-clock times each), and
+// prints the ratios (docs/gcode_attribution.md: at most 4). verify needs a design: the bunny's
+// toy (rolypoly design at 150 mm, its toy.3mf sliced by prusa-slicer; about 52 MB), made once
+// in the cache (a few minutes).
+//
 // The G-code is made on the first run (prusa-slicer, about a minute) and cached in
 // $ROLYPOLY_BENCH_CACHE, else in bench_cache/ beside the binary.
 // Run: build/tests/rolypoly_bench --benchmark_filter=GCode
 #include <benchmark/benchmark.h>
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <filesystem>
 #include <fstream>
 #include <optional>
 #include <string>
 
 #include "gcode/measure.h"
+#include "verify/verify.h"
 
 namespace rolypoly {
 namespace {
@@ -166,6 +175,111 @@ BENCHMARK(BM_GCodeMeasureBunny150mmFourTimes)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
     ->UseRealTime();
+
+// The bunny's toy: designed at 150 mm and sliced from its toy.3mf, cached.
+struct ToyInput {
+  std::optional<fs::path> gcode, design;
+  std::string why_not;
+};
+
+const ToyInput& bunny_toy() {
+  static const ToyInput input = []() -> ToyInput {
+    const fs::path folder = cache_dir() / "bunny_toy_150mm";
+    const fs::path gcode = folder / "toy.gcode";
+    if (fs::exists(gcode)) return {gcode, folder / "design.json", ""};
+    if (!fs::exists(kBunny)) return {std::nullopt, std::nullopt, kBunny.string() + " not found"};
+    if (std::system("command -v prusa-slicer >/dev/null 2>&1") != 0)
+      return {std::nullopt, std::nullopt, "prusa-slicer is not installed"};
+    const fs::path log = cache_dir() / "bunny_toy.log";
+    std::fprintf(stderr, "designing and slicing the bunny's toy into %s (a few minutes)\n",
+                 folder.c_str());
+    const std::string design = std::string(ROLYPOLY_CLI_PATH) + " design " +
+                               shell_quoted(kBunny.string()) + " --up +y --height 150 -o " +
+                               shell_quoted(folder.string()) + " --profiles " +
+                               shell_quoted(std::string(ROLYPOLY_SOURCE_DIR) + "/profiles") +
+                               " -q >" + shell_quoted(log.string()) + " 2>&1";
+    if (std::system(design.c_str()) != 0)
+      return {std::nullopt, std::nullopt, "rolypoly design failed, see " + log.string()};
+    const fs::path part = gcode.string() + ".part";
+    const std::string slice = "prusa-slicer --export-gcode --dont-arrange -o " +
+                              shell_quoted(part.string()) + " " +
+                              shell_quoted((folder / "toy.3mf").string()) + " >>" +
+                              shell_quoted(log.string()) + " 2>&1";
+    if (std::system(slice.c_str()) != 0 || !fs::exists(part))
+      return {std::nullopt, std::nullopt, "prusa-slicer failed, see " + log.string()};
+    std::error_code ec;
+    fs::rename(part, gcode, ec);
+    if (ec) return {std::nullopt, std::nullopt, ec.message()};
+    return {gcode, folder / "design.json", ""};
+  }();
+  return input;
+}
+
+double wall_s(const std::function<void()>& fn) {
+  const auto t0 = std::chrono::steady_clock::now();
+  fn();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Best of three wall-clock seconds.
+double best_of_three(const std::function<void()>& fn) {
+  double best = 1e300;
+  for (int i = 0; i < 3; ++i) best = std::min(best, wall_s(fn));
+  return best;
+}
+
+double wc_seconds(const fs::path& file) {
+  const std::string command = "wc -l " + shell_quoted(file.string()) + " >/dev/null";
+  return best_of_three([&] {
+    if (std::system(command.c_str()) != 0) std::fprintf(stderr, "wc failed\n");
+  });
+}
+
+void BM_GCodeAgainstWc(benchmark::State& state) {
+  const Input& plain = bunny_gcode();
+  const ToyInput& toy = bunny_toy();
+  if (!plain.path) return state.SkipWithError(plain.why_not.c_str());
+  if (!toy.gcode) return state.SkipWithError(toy.why_not.c_str());
+  Result<verify::DesignRecord> design = verify::load_design_record(*toy.design);
+  if (!design) return state.SkipWithError(design.error().message.c_str());
+  for (auto _ : state) {
+    // Warm the page cache for both files first.
+    wc_seconds(*plain.path);
+    wc_seconds(*toy.gcode);
+    const double wc_plain = wc_seconds(*plain.path), wc_toy = wc_seconds(*toy.gcode);
+    const double stats_plain = best_of_three([&] {
+      Result<gcode::ExtrusionReport> r = gcode::measure_gcode(*plain.path);
+      if (!r) std::fprintf(stderr, "%s\n", r.error().describe().c_str());
+    });
+    const double stats_toy = best_of_three([&] {
+      Result<gcode::ExtrusionReport> r = gcode::measure_gcode(*toy.gcode);
+      if (!r) std::fprintf(stderr, "%s\n", r.error().describe().c_str());
+    });
+    const double verify_toy = best_of_three([&] {
+      Result<verify::VerifyReport> r =
+          verify::verify_print(*toy.gcode, *design, verify::VerifyOptions{});
+      if (!r) std::fprintf(stderr, "%s\n", r.error().describe().c_str());
+    });
+    const double load = best_of_three([&] { (void)verify::load_design_record(*toy.design); });
+    state.counters["plain_MB"] = static_cast<double>(fs::file_size(*plain.path)) / 1e6;
+    state.counters["toy_MB"] = static_cast<double>(fs::file_size(*toy.gcode)) / 1e6;
+    state.counters["wc_plain_s"] = wc_plain;
+    state.counters["wc_toy_s"] = wc_toy;
+    state.counters["stats_plain_s"] = stats_plain;
+    state.counters["stats_toy_s"] = stats_toy;
+    state.counters["verify_toy_s"] = verify_toy;
+    state.counters["design_load_s"] = load;
+    state.counters["stats_over_wc_plain"] = stats_plain / wc_plain;
+    state.counters["stats_over_wc_toy"] = stats_toy / wc_toy;
+    state.counters["verify_over_wc_toy"] = (verify_toy + load) / wc_toy;
+    std::printf(
+        "gcode-stats / wc -l: %.2f (84 MB bunny: %.3f s / %.3f s), %.2f (bunny toy: %.3f s / "
+        "%.3f s); verify / wc -l: %.2f (bunny toy, design load %.3f s + %.3f s / %.3f s)\n",
+        stats_plain / wc_plain, stats_plain, wc_plain, stats_toy / wc_toy, stats_toy, wc_toy,
+        (verify_toy + load) / wc_toy, load, verify_toy, wc_toy);
+  }
+}
+BENCHMARK(BM_GCodeAgainstWc)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 
 }  // namespace
 }  // namespace rolypoly

@@ -100,17 +100,31 @@ TEST(GcodeConventions, FirmwareRetractionDepositsNothing) {
   EXPECT_EQ(r.non_depositing.firmware_unretracts, 1u);
 }
 
-TEST(GcodeConventions, WipesRetractionsAndPrimesAreNotDeposits) {
+TEST(GcodeConventions, WipesRetractionsAndTheirRefillsAreNotDeposits) {
+  // 0.5 wiped and 1.5 retracted are refilled by the next 2; the 0.25 pushed out beyond that
+  // without travel is a blob, deposited where the nozzle is.
   const ExtrusionReport r = measured(
       ";TYPE:Perimeter\nM83\nG1 X10 E1\nG1 X15 E-0.5\nG1 E-1.5\nG1 E2\nG1 Z1 E0.25\n"
       "G1 X20 E1\n");
-  EXPECT_NEAR(r.model_total.volume.zeroth, 2.0, 1e-12);
+  EXPECT_NEAR(r.model_total.volume.zeroth, 2.25, 1e-12);
   EXPECT_NEAR(r.non_depositing.wiped_mm, 0.5, 1e-12);
   EXPECT_NEAR(r.non_depositing.retracted_mm, 1.5, 1e-12);
-  EXPECT_NEAR(r.non_depositing.primed_mm, 2.25, 1e-12);
+  EXPECT_NEAR(r.non_depositing.primed_mm, 2.0, 1e-12);
+  EXPECT_NEAR(r.non_depositing.blobbed_mm, 0.25, 1e-12);
   EXPECT_EQ(r.non_depositing.wipes, 1u);
   EXPECT_EQ(r.non_depositing.retracts, 1u);
-  EXPECT_EQ(r.non_depositing.primes, 2u);
+  EXPECT_EQ(r.non_depositing.primes, 1u);
+  EXPECT_EQ(r.non_depositing.blobs, 1u);
+  // Centroid: 1 at (5, 0, 0), 0.25 at (15, 0, 1), 1 at (17.5, 0, 1).
+  expect_vec(r.model_total.volume.centroid(), Vec3((5 + 0.25 * 15 + 17.5) / 2.25, 0, 1.25 / 2.25),
+             1e-12);
+}
+
+TEST(GcodeConventions, AMoveAfterARetractionRefillsBeforeItDeposits) {
+  // No unretraction: the first 1 mm of the move's E refills the nozzle.
+  const ExtrusionReport r = measured(";TYPE:Perimeter\nG1 X10 E1\nG1 E0\nG1 X20 E1.5\n");
+  EXPECT_NEAR(r.model_total.volume.zeroth, 1.5, 1e-12);
+  EXPECT_NEAR(r.non_depositing.primed_mm, 1.0, 1e-12);
 }
 
 TEST(GcodeConventions, LinearEIsFilamentLengthTimesCrossSection) {
@@ -232,7 +246,7 @@ TEST(GcodeConventions, ALineDepositsAUniformRod) {
 
 TEST(GcodeConventions, BeadsCanBeCentredHalfALayerBelowTheNozzle) {
   const std::string layers =
-      "G1 Z0.3\nG1 X10 E1\nG1 Z0.5\nG1 X0 E2\nG1 Z0.7\nG1 X10 E3\nG1 Z0.9 E3.5\n";
+      "G1 Z0.3\nG1 X10 E1\nG1 Z0.5\nG1 X0 E2\nG1 Z0.7\nG1 X10 E3\nG1 Z0.9 E2.5\nG1 E3\n";
   EXPECT_NEAR(model_of(layers).volume.centroid().z(), 0.5, 1e-12);
   ReadOptions o;
   o.bead_below_nozzle = true;

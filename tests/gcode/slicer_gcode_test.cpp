@@ -287,9 +287,13 @@ TEST_F(GcodeSlicers, CuraEngineCubeMatchesItsTotalsAndCentre) {
   const auto volume_mm3 = number_after(run->log, "Filament (mm^3):");
   const auto used_m = number_after(run->log, ";Filament used:");
   ASSERT_TRUE(volume_mm3 && used_m);
+  // Cura's totals leave out its start code, which primes 3 mm at the home position (a blob,
+  // before any label): compare what follows it.
+  const auto& start = r.by_class[static_cast<std::size_t>(FeatureClass::kUnlabelled)];
+  EXPECT_NEAR(start.filament_mm, 3.0, 1e-6);
   const double total = r.model_total.volume.zeroth + r.excluded_total.volume.zeroth;
-  EXPECT_NEAR(total / *volume_mm3, 1.0, 1e-3);
-  EXPECT_NEAR(deposited_filament_mm(r) / (*used_m * 1000.0), 1.0, 1e-3);
+  EXPECT_NEAR((total - start.volume.zeroth) / *volume_mm3, 1.0, 1e-3);
+  EXPECT_NEAR((deposited_filament_mm(r) - start.filament_mm) / (*used_m * 1000.0), 1.0, 1e-3);
   const auto& skirt = r.by_class[static_cast<std::size_t>(FeatureClass::kSkirtBrim)];
   EXPECT_GT(skirt.volume.zeroth, 0.0);
   EXPECT_TRUE(r.by_object_and_feature.count(stl_.string()));  // ;MESH: is the path given

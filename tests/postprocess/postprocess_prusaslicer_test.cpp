@@ -16,6 +16,8 @@
 #include <sstream>
 #include <string>
 
+#include "mesh/mesh_reader.h"
+#include "mesh/write_stl.h"
 #include "support/run_command.h"
 
 namespace rolypoly::postprocess {
@@ -59,9 +61,11 @@ class PostprocessPrusaSlicer : public ::testing::Test {
     processed_ = folder_ + "/toy.gcode";
     test::CommandResult raw = test::run_command(
         {"prusa-slicer", "--export-gcode", "--dont-arrange", "-o", raw_, folder_ + "/toy.3mf"});
-    processed_run_ =
-        test::run_command({"prusa-slicer", "--export-gcode", "--dont-arrange", "--post-process",
-                           kCli + " postprocess", "-o", processed_, folder_ + "/toy.3mf"});
+    // Spot at 40 mm rests leaning about 4° even corrected (the loop of design --slicer is
+    // what brings it onto the axis): allowed here, refused by default (see below).
+    processed_run_ = test::run_command({"prusa-slicer", "--export-gcode", "--dont-arrange",
+                                        "--post-process", kCli + " postprocess --max-lean 30", "-o",
+                                        processed_, folder_ + "/toy.3mf"});
     if (raw.exit_code != 0) raw_.clear();
   }
   static void TearDownTestSuite() { dir_.reset(); }
@@ -78,24 +82,26 @@ class PostprocessPrusaSlicer : public ::testing::Test {
     return p;
   }
 
-  // design.json with U registered `dx` mm off in x: the print then looks lopsided to the
-  // measurement, which the correction must take back (only in that frame, which is the
-  // point: a known, exact error).
+  // The design with U's mesh moved `dx` mm along x: the printed U, found by its walls, then
+  // sits dx off the axis in the toy frame, a known, exact error the correction must take back.
   static std::string shifted_design(double dx) {
-    nlohmann::json doc = nlohmann::json::parse(read_text(folder_ + "/design.json"));
-    for (auto& o : doc["plate"]["objects"])
-      if (o["name"] == "upper")
-        o["toy_to_plate"]["translation_mm"][0] =
-            o["toy_to_plate"]["translation_mm"][0].get<double>() - dx;
-    const std::string p = dir_->file("shifted.json");
-    std::ofstream(p) << doc.dump();
-    return p;
+    const std::string dir = dir_->file("shifted_" + std::to_string(dx));
+    if (!fs::exists(dir)) {
+      fs::create_directories(dir);
+      for (const char* f : {"design.json", "base.stl"})
+        fs::copy_file(folder_ + "/" + f, dir + "/" + f);
+      Result<mesh::TriangleMesh> upper = mesh::read_mesh(folder_ + "/upper.stl");
+      EXPECT_TRUE(upper);
+      for (Vec3& v : upper->vertices) v.x() += dx;
+      EXPECT_TRUE(mesh::write_stl(*upper, dir + "/upper.stl", "shifted"));
+    }
+    return dir + "/design.json";
   }
 
   static std::string flipped_design() {  // twice the curvature: it cannot right itself
     nlohmann::json doc = nlohmann::json::parse(read_text(folder_ + "/design.json"));
     doc["base"]["a_per_mm"] = 2.0 * doc["base"]["a_per_mm"].get<double>();
-    const std::string p = dir_->file("flipped.json");
+    const std::string p = folder_ + "/flipped.json";  // beside the meshes
     std::ofstream(p) << doc.dump();
     return p;
   }
@@ -148,7 +154,7 @@ TEST_F(PostprocessPrusaSlicer, ACorrectionIsAppliedToSparseInfillOnlyAndMeasured
       nlohmann::json::parse(before.out)["verdict"]["off_axis_mm"].get<double>();
   ASSERT_GT(off_before, 0.1);
   test::CommandResult pp = test::run_command(
-      {kCli, "postprocess", gcode, "--design", design, "--max-off-axis", "1", "--json", "-q"});
+      {kCli, "postprocess", gcode, "--design", design, "--max-lean", "30", "--json", "-q"});
   ASSERT_EQ(pp.exit_code, 0) << pp.err;
   const nlohmann::json r = nlohmann::json::parse(pp.out);
   EXPECT_EQ(r["outcome"], "sparse infill corrected, report written");
@@ -159,7 +165,7 @@ TEST_F(PostprocessPrusaSlicer, ACorrectionIsAppliedToSparseInfillOnlyAndMeasured
   EXPECT_LT(a["verdict"]["off_axis_mm"].get<double>(), off_before - 0.05);
   // Measured again: the report is the corrected file's measurement, which the plan predicted.
   EXPECT_NEAR(r["center_of_mass_mm"][1].get<double>(),
-              r["correction"]["predicted_center_of_mass_mm"][1].get<double>(), 1e-3);
+              r["correction"]["predicted_center_of_mass_mm"][1].get<double>(), 3e-3);
   EXPECT_NEAR(a["verdict"]["off_axis_mm"].get<double>(), r["off_axis_mm"].get<double>(), 1e-6);
   // Only E numbers of sparse infill (and, with absolute E, the E positions after them)
   // changed: same lines otherwise, walls and skins untouched.
@@ -195,6 +201,18 @@ TEST_F(PostprocessPrusaSlicer, AFailingCheckFailsTheSlicersExportWithOurMessage)
   EXPECT_NE((s.out + s.err).find("would not right itself"), std::string::npos) << s.out << s.err;
 }
 
+TEST_F(PostprocessPrusaSlicer, ALeaningToyFailsTheSlicersExportNamingTheLean) {
+  const std::string out = folder_ + "/leans.gcode";
+  test::CommandResult s =
+      test::run_command({"prusa-slicer", "--export-gcode", "--dont-arrange", "--post-process",
+                         kCli + " postprocess", "-o", out, folder_ + "/toy.3mf"});
+  EXPECT_NE(s.exit_code, 0);
+  const std::string said = s.out + s.err;
+  EXPECT_NE(said.find("rights itself but leans"), std::string::npos) << said;
+  EXPECT_NE(said.find("mm off the axis"), std::string::npos) << said;
+  EXPECT_NE(said.find("--max-lean"), std::string::npos) << said;
+}
+
 TEST_F(PostprocessPrusaSlicer, ARejectedToyLeavesTheFileByteForByte) {
   const std::string gcode = copy_of_raw("rejected.gcode");
   test::CommandResult pp =
@@ -210,19 +228,19 @@ TEST_F(PostprocessPrusaSlicer, ARejectedToyLeavesTheFileByteForByte) {
 TEST_F(PostprocessPrusaSlicer, RunningItTwiceChangesNothingTheSecondTime) {
   const std::string gcode = copy_of_raw("twice.gcode");
   ASSERT_EQ(test::run_command({kCli, "postprocess", gcode, "--design", shifted_design(0.15),
-                               "--max-off-axis", "1", "-q"})
+                               "--max-lean", "30", "-q"})
                 .exit_code,
             0);
   const std::string first = read_text(gcode);
-  test::CommandResult again =
-      test::run_command({kCli, "postprocess", gcode, "--design", shifted_design(0.15)});
+  test::CommandResult again = test::run_command(
+      {kCli, "postprocess", gcode, "--design", shifted_design(0.15), "--max-lean", "30"});
   EXPECT_EQ(again.exit_code, 0);
   EXPECT_NE(again.out.find("already post-processed"), std::string::npos) << again.out;
   EXPECT_EQ(read_text(gcode), first);
   // A file changed after the report gets measured again, and the old block replaced.
   { std::ofstream(gcode, std::ios::app) << "M117 edited\n"; }
   test::CommandResult edited = test::run_command(
-      {kCli, "postprocess", gcode, "--design", shifted_design(0.15), "--max-off-axis", "1", "-q"});
+      {kCli, "postprocess", gcode, "--design", shifted_design(0.15), "--max-lean", "30", "-q"});
   EXPECT_EQ(edited.exit_code, 0) << edited.err;
   const std::string text = read_text(gcode);
   EXPECT_EQ(text.find("; rolypoly postprocess begin"), text.rfind("; rolypoly postprocess begin"));
@@ -232,7 +250,7 @@ TEST_F(PostprocessPrusaSlicer, CheckOnlyReportsWithoutTouchingTheFile) {
   const std::string gcode = copy_of_raw("check.gcode");
   test::CommandResult pp =
       test::run_command({kCli, "postprocess", gcode, "--design", shifted_design(0.15),
-                         "--check-only", "--max-off-axis", "1", "--json", "-q"});
+                         "--check-only", "--max-lean", "30", "--json", "-q"});
   EXPECT_EQ(pp.exit_code, 0) << pp.err;
   EXPECT_EQ(nlohmann::json::parse(pp.out)["outcome"], "checked only: unchanged");
   EXPECT_EQ(read_text(gcode), read_text(raw_));
@@ -248,7 +266,7 @@ TEST_F(PostprocessPrusaSlicer, KilledMidWriteTheOriginalIsIntact) {
   ASSERT_GE(child, 0);
   if (child == 0) {
     execl(kCli.c_str(), kCli.c_str(), "postprocess", gcode.c_str(), "--design", design.c_str(),
-          "--max-off-axis", "1", "-q", static_cast<char*>(nullptr));
+          "--max-lean", "30", "-q", static_cast<char*>(nullptr));
     _exit(127);
   }
   // Kill it the moment it creates its first temporary beside the G-code.

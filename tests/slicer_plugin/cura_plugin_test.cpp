@@ -63,7 +63,7 @@ class CuraPlugin : public ::testing::Test {
     design_ = folder + "/design.json";
     nlohmann::json doc = nlohmann::json::parse(read_text(design_));
     doc["base"]["a_per_mm"] = 2.0 * doc["base"]["a_per_mm"].get<double>();
-    flipped_ = dir_->file("flipped_design.json");
+    flipped_ = folder + "/flipped_design.json";  // beside the part meshes
     std::ofstream(flipped_) << doc.dump();
   }
   static void TearDownTestSuite() { dir_.reset(); }

@@ -86,14 +86,18 @@ bool have_postprocess() {
 }
 
 // The ini's line with the built rolypoly, exporting a design into its own folder: the
-// design.json beside the G-code is found and the report is written.
+// design.json beside the G-code is found and the report is written. A cylinder's toy sits on
+// its axis as sliced (Spot at 40 mm would lean 6°, which fails the export: see
+// tests/verify/verify_slicers_test.cpp).
 TEST_F(PrusaSlicerIni, ItsLineChecksATrueDesignOnExport) {
   if (!have_postprocess()) GTEST_SKIP() << "this rolypoly has no postprocess command yet";
   test::TempDir dir;
-  const std::string folder = dir.file("spot_toy");
+  const std::string folder = dir.file("cylinder_toy");
+  const std::string stl = dir.file("cylinder.stl");
+  ASSERT_TRUE(mesh::write_stl(test::cylinder_mesh(12.0, 0.0, 28.0, 96), stl).ok());
   const test::CommandResult d =
-      test::run_command({kCli, "design", kSource + "/examples/spot.stl", "--up", "+y", "--height",
-                         "40", "-o", folder, "--profiles", kSource + "/profiles", "-q"});
+      test::run_command({kCli, "design", stl, "--height", "30", "-o", folder, "--profiles",
+                         kSource + "/profiles", "-q"});
   ASSERT_EQ(d.exit_code, 0) << d.err;
   write_text(dir.file("rolypoly.ini"), ini_with_program(kCli));
   const test::CommandResult r = test::run_command(
@@ -102,7 +106,8 @@ TEST_F(PrusaSlicerIni, ItsLineChecksATrueDesignOnExport) {
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   const std::string text = read_text(folder + "/toy.gcode");
   EXPECT_NE(text.find("; rolypoly postprocess begin"), std::string::npos);
-  EXPECT_NE(text.find("; rolypoly: verdict = rights itself\n"), std::string::npos);
+  EXPECT_NE(text.find("; rolypoly: verdict = rights itself: lean "), std::string::npos)
+      << text.substr(0, 3000);
 }
 
 // No design anywhere: the export fails with rolypoly's message; from the command line the

@@ -21,7 +21,6 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kCli = ROLYPOLY_CLI_PATH;
 
-using record::DesignRecord;
 using record::parse_design_record;
 using test::have_program;
 
@@ -52,7 +51,7 @@ class VerifyPrusaSlicer : public ::testing::Test {
     ASSERT_FALSE(gcode_.empty()) << "rolypoly design or prusa-slicer failed";
   }
 
-  static Result<DesignRecord> record() { return parse_design_record(read_text(design_), design_); }
+  static Result<Design> record() { return load_design(design_); }
 
   static std::unique_ptr<test::TempDir> dir_;
   static std::string gcode_, design_;
@@ -61,28 +60,28 @@ std::unique_ptr<test::TempDir> VerifyPrusaSlicer::dir_;
 std::string VerifyPrusaSlicer::gcode_, VerifyPrusaSlicer::design_;
 
 TEST_F(VerifyPrusaSlicer, SlicedSpotRightsItselfWithinFifteenPercentOfTheDesignedMass) {
-  Result<DesignRecord> design = record();
+  Result<Design> design = record();
   ASSERT_TRUE(design) << design.error().message;
   gcode::ReadOptions options;
   options.bead_below_nozzle = true;
   Result<VerifyReport> r = verify_print(gcode_, *design, options);
   ASSERT_TRUE(r) << r.error().message;
   EXPECT_TRUE(r->check.rights_itself()) << design::to_string(r->check.balance);
-  const double designed = design->result.check.upper.mass_g + design->result.check.base.mass_g;
+  const double designed = design->record.result.check.upper.mass_g + design->record.result.check.base.mass_g;
   EXPECT_NEAR(r->check.whole.mass_g, designed, 0.15 * designed);
-  EXPECT_NEAR(r->upper.mass.mass_g, design->result.check.upper.mass_g,
-              0.15 * design->result.check.upper.mass_g);
-  EXPECT_NEAR(r->base.mass.mass_g, design->result.check.base.mass_g,
-              0.15 * design->result.check.base.mass_g);
+  EXPECT_NEAR(r->upper.mass.mass_g, design->record.result.check.upper.mass_g,
+              0.15 * design->record.result.check.upper.mass_g);
+  EXPECT_NEAR(r->base.mass.mass_g, design->record.result.check.base.mass_g,
+              0.15 * design->record.result.check.base.mass_g);
   // Registered: L's centre of mass is on its axis at about ⅔ h... below h.
   EXPECT_NEAR(r->base.mass.center_of_mass_mm.x(), 0.0, 0.3);
   EXPECT_NEAR(r->base.mass.center_of_mass_mm.y(), 0.0, 0.3);
-  EXPECT_NEAR(r->base.mass.center_of_mass_mm.z(), design->result.check.base.center_of_mass_mm.z(),
+  EXPECT_NEAR(r->base.mass.center_of_mass_mm.z(), design->record.result.check.base.center_of_mass_mm.z(),
               0.5);
-  EXPECT_GT(r->upper.mass.center_of_mass_mm.z(), design->base.shape.height_mm());
+  EXPECT_GT(r->upper.mass.center_of_mass_mm.z(), design->record.base.shape.height_mm());
   EXPECT_NEAR(r->check.whole.center_of_mass_mm.z(),
-              design->result.check.whole.center_of_mass_mm.z(), 2.0);
-  ASSERT_EQ(r->regions.size(), design->regions.size());
+              design->record.result.check.whole.center_of_mass_mm.z(), 2.0);
+  ASSERT_EQ(r->regions.size(), design->record.regions.size());
   // The big regions get sparse infill where the design put them.
   for (const RegionCheck& c : r->regions)
     if (c.predicted_mm3 > 300) {
@@ -91,20 +90,18 @@ TEST_F(VerifyPrusaSlicer, SlicedSpotRightsItselfWithinFifteenPercentOfTheDesigne
   EXPECT_GT(r->extrusion.excluded_total.volume.zeroth, 0.0);  // the skirt, reported apart
 }
 
-TEST_F(VerifyPrusaSlicer, RegistersByBoundsWithoutAPlateEntry) {
-  Result<DesignRecord> design = record();
+TEST_F(VerifyPrusaSlicer, FindsThePartsWithoutAPlateEntry) {
+  Result<Design> design = record();
   ASSERT_TRUE(design);
-  gcode::ReadOptions options;
-  options.bead_below_nozzle = true;
-  Result<VerifyReport> with = verify_print(gcode_, *design, options);
-  ASSERT_TRUE(with);
-  design->plate.reset();
-  Result<VerifyReport> without = verify_print(gcode_, *design, options);
-  ASSERT_TRUE(without) << without.error().message;
-  EXPECT_NE(without->registration.find("bounds"), std::string::npos);
-  EXPECT_NEAR(without->base.mass.mass_g, with->base.mass.mass_g, 0.01 * with->base.mass.mass_g);
-  EXPECT_NEAR(without->check.whole.center_of_mass_mm.z(), with->check.whole.center_of_mass_mm.z(),
-              0.3);
+  Result<VerifyReport> with = verify_print(gcode_, *design, VerifyOptions{});
+  ASSERT_TRUE(with) << with.error().describe();
+  design->record.plate.reset();
+  Result<VerifyReport> without = verify_print(gcode_, *design, VerifyOptions{});
+  ASSERT_TRUE(without) << without.error().describe();
+  EXPECT_NEAR(without->base.mass.mass_g, with->base.mass.mass_g, 1e-6 * with->base.mass.mass_g);
+  EXPECT_NEAR(without->upper.mass.mass_g, with->upper.mass.mass_g, 1e-6 * with->upper.mass.mass_g);
+  EXPECT_LT((without->check.whole.center_of_mass_mm - with->check.whole.center_of_mass_mm).norm(),
+            0.002);
 }
 
 TEST_F(VerifyPrusaSlicer, AMoreCurvedBaseFlipsTheVerdictAndTheExitCode) {
@@ -112,19 +109,19 @@ TEST_F(VerifyPrusaSlicer, AMoreCurvedBaseFlipsTheVerdictAndTheExitCode) {
   // falls below the printed centre of mass.
   nlohmann::json doc = nlohmann::json::parse(read_text(design_));
   doc["base"]["a_per_mm"] = 2.0 * doc["base"]["a_per_mm"].get<double>();
-  const fs::path flipped = dir_->file("flipped.json");
+  const fs::path flipped = fs::path(design_).parent_path() / "flipped.json";  // beside the meshes
   std::ofstream(flipped) << doc.dump();
-  Result<DesignRecord> design = parse_design_record(read_text(flipped), flipped.string());
+  Result<Design> design = load_design(flipped);
   ASSERT_TRUE(design);
-  Result<VerifyReport> r = verify_print(gcode_, *design, {});
+  Result<VerifyReport> r = verify_print(gcode_, *design, VerifyOptions{});
   ASSERT_TRUE(r) << r.error().message;
   EXPECT_FALSE(r->check.rights_itself());
   EXPECT_LT(r->check.margin_mm, 0.0);
   test::CommandResult cli =
       test::run_command({kCli, "verify", gcode_, "--design", flipped.string(), "-q"});
   EXPECT_EQ(cli.exit_code, 5) << cli.err;
-  test::CommandResult ok =
-      test::run_command({kCli, "verify", gcode_, "--design", design_, "--json", "-q"});
+  test::CommandResult ok = test::run_command(
+      {kCli, "verify", gcode_, "--design", design_, "--json", "-q", "--max-lean", "30"});
   ASSERT_EQ(ok.exit_code, 0) << ok.err;
   const nlohmann::json j = nlohmann::json::parse(ok.out);
   EXPECT_TRUE(j["verdict"]["rights_itself"].get<bool>());
@@ -144,8 +141,7 @@ TEST(VerifyCuraEngine, SlicedSpotRightsItselfWithItsCentreOfMassOnTheAxis) {
       test::run_command({kCli, "slice", folder, "--slicer", "cura-engine", "-q"});
   if (s.exit_code != 0 || !fs::exists(folder + "/toy.cura.gcode"))
     GTEST_SKIP() << "rolypoly slice --slicer cura-engine did not produce G-code: " << s.err;
-  Result<DesignRecord> design =
-      parse_design_record(read_text(folder + "/design.json"), folder + "/design.json");
+  Result<Design> design = load_design(folder + "/design.json");
   ASSERT_TRUE(design);
   gcode::ReadOptions options;
   options.bead_below_nozzle = true;
@@ -153,11 +149,11 @@ TEST(VerifyCuraEngine, SlicedSpotRightsItselfWithItsCentreOfMassOnTheAxis) {
   Result<VerifyReport> r = verify_print(folder + "/toy.cura.gcode", *design, options);
   ASSERT_TRUE(r) << r.error().message;
   EXPECT_TRUE(r->check.rights_itself());
-  const double designed = design->result.check.upper.mass_g + design->result.check.base.mass_g;
+  const double designed = design->record.result.check.upper.mass_g + design->record.result.check.base.mass_g;
   EXPECT_NEAR(r->check.whole.mass_g, designed, 0.15 * designed);
   EXPECT_LT(r->check.off_axis_mm, 0.5);
   EXPECT_NEAR(r->check.whole.center_of_mass_mm.z(),
-              design->result.check.whole.center_of_mass_mm.z(), 1.0);
+              design->record.result.check.whole.center_of_mass_mm.z(), 1.0);
 }
 
 TEST(VerifyErrors, UnreadableInputExitsThree) {
@@ -173,7 +169,7 @@ TEST(VerifyErrors, UnreadableInputExitsThree) {
 }
 
 TEST(VerifyErrors, DesignRecordMissingFieldsIsAParseError) {
-  Result<DesignRecord> r = parse_design_record(R"({"settings": {}})", "d.json");
+  Result<record::DesignRecord> r = parse_design_record(R"({"settings": {}})", "d.json");
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().code, ErrorCode::kParse);
   EXPECT_EQ(r.error().where, "d.json");

@@ -58,9 +58,7 @@ class WeightPocketPrusaSlicer : public ::testing::Test {
     ASSERT_FALSE(gcode_.empty()) << "prusa-slicer failed";
   }
   static nlohmann::json doc() { return nlohmann::json::parse(read_text(folder_ + "/design.json")); }
-  static Result<DesignRecord> record() {
-    return parse_design_record(read_text(folder_ + "/design.json"), "design.json");
-  }
+  static Result<DesignRecord> record() { return load_design_record(folder_ + "/design.json"); }
 
   static std::unique_ptr<test::TempDir> dir_;
   static std::string folder_, gcode_, design_err_;
@@ -209,7 +207,7 @@ TEST_F(WeightPocketPrusaSlicer, PostprocessInsertsThePauseOnceAndReportsIt) {
       test::run_command({kCli, "postprocess", gcode, "--design", design, "--check-only", "-q"});
   EXPECT_EQ(read_text(gcode), read_text(gcode_)) << "--check-only edited the file";
   test::CommandResult pp =
-      test::run_command({kCli, "postprocess", gcode, "--design", design, "--max-off-axis", "1"});
+      test::run_command({kCli, "postprocess", gcode, "--design", design, "--max-lean", "30"});
   ASSERT_EQ(pp.exit_code, 0) << pp.err << pp.out;
   const std::string first = read_text(gcode);
   const std::size_t block = first.find(std::string(gcode::kPauseMarker));
@@ -223,7 +221,7 @@ TEST_F(WeightPocketPrusaSlicer, PostprocessInsertsThePauseOnceAndReportsIt) {
         << "left a copy behind";
   // Twice: nothing changes.
   test::CommandResult again =
-      test::run_command({kCli, "postprocess", gcode, "--design", design, "--max-off-axis", "1"});
+      test::run_command({kCli, "postprocess", gcode, "--design", design, "--max-lean", "30"});
   EXPECT_EQ(again.exit_code, 0) << again.err;
   EXPECT_NE(again.out.find("already post-processed"), std::string::npos) << again.out;
   EXPECT_EQ(read_text(gcode), first);
