@@ -125,7 +125,7 @@ class Worker {
   Worker(const gcode::Toolpath& path, const gcode::LayerTable& layers,
          const std::vector<PlacedPart>& parts, const std::vector<MeshSlicer>& slicers,
          const AttributionOptions& options)
-      : path_(path), layers_(layers), parts_(parts), options_(options), sums_(parts.size()) {
+      : sums_(parts.size()), path_(path), layers_(layers), parts_(parts), options_(options) {
     for (std::size_t p = 0; p < parts.size(); ++p) {
       lookups_.push_back(std::make_unique<PartLookup>(parts[p], slicers[p], options.tolerance_mm));
       sums_[p].by_region.resize(static_cast<std::size_t>(std::max(0, parts[p].regions)));
@@ -289,7 +289,7 @@ Attribution attribute_toolpath(const gcode::Toolpath& path, const gcode::LayerTa
     pm.retracts = s.retracts + o.retracts;
     pm.unretracts = s.unretracts + o.unretracts;
     pm.outer_wall_mm3 = s.outer_wall + o.outer_wall;
-    for (const PartSums* w : {&s, &o}) {
+    for (const PartSums* w : {static_cast<const PartSums*>(&s), &o}) {
       for (const auto& [object, v] : w->by_object) pm.volume_by_object_label_mm3[path.objects[object]] += v;
       for (const auto& [um, v] : w->by_layer_height_um) pm.volume_by_layer_height_um[um] += v;
       for (const auto& [layer, v] : w->by_layer) {
