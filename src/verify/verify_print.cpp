@@ -251,7 +251,7 @@ Result<VerifyReport> verify_print(const std::filesystem::path& gcode_path,
   facts.filament_defaulted = diameter->second.rfind("Cura's default", 0) == 0;
   facts.upper = &um;
   facts.regions = &report.regions;
-  if (Status s = check_print_matches(design, facts); !s.ok()) {
+  if (Status s = check_print_matches(rec, facts); !s.ok()) {
     Error e = s.error();
     e.where = name;
     return e;

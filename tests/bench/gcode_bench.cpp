@@ -240,7 +240,7 @@ void BM_GCodeAgainstWc(benchmark::State& state) {
   const ToyInput& toy = bunny_toy();
   if (!plain.path) return state.SkipWithError(plain.why_not.c_str());
   if (!toy.gcode) return state.SkipWithError(toy.why_not.c_str());
-  Result<verify::DesignRecord> design = verify::load_design_record(*toy.design);
+  Result<verify::Design> design = verify::load_design(*toy.design);
   if (!design) return state.SkipWithError(design.error().message.c_str());
   for (auto _ : state) {
     // Warm the page cache for both files first.
@@ -260,7 +260,7 @@ void BM_GCodeAgainstWc(benchmark::State& state) {
           verify::verify_print(*toy.gcode, *design, verify::VerifyOptions{});
       if (!r) std::fprintf(stderr, "%s\n", r.error().describe().c_str());
     });
-    const double load = best_of_three([&] { (void)verify::load_design_record(*toy.design); });
+    const double load = best_of_three([&] { (void)verify::load_design(*toy.design); });
     state.counters["plain_MB"] = static_cast<double>(fs::file_size(*plain.path)) / 1e6;
     state.counters["toy_MB"] = static_cast<double>(fs::file_size(*toy.gcode)) / 1e6;
     state.counters["wc_plain_s"] = wc_plain;

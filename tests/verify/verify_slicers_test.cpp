@@ -188,7 +188,7 @@ class VerifySlicers : public ::testing::Test {
 
   static Result<VerifyReport> verified(const std::string& gcode,
                                        std::optional<double> diameter = {}) {
-    auto d = load_design_record(design());
+    auto d = load_design(design());
     if (!d) return d.error();
     VerifyOptions o;
     o.filament_diameter_mm = diameter;
@@ -240,9 +240,9 @@ TEST_F(VerifySlicers, PrusaSlicerBuiltInDefaultsAgreeWithTheIndependentAnalysis)
   // Unmoved: found where design.json placed it.
   Result<VerifyReport> v = verified(defaults());
   ASSERT_TRUE(v);
-  auto d = load_design_record(design());
-  EXPECT_LT((v->upper_to_plate.translation_mm - d->upper_to_plate.translation_mm).norm(), 0.01);
-  EXPECT_LT((v->base_to_plate.translation_mm - d->base_to_plate.translation_mm).norm(), 0.01);
+  auto d = load_design(design());
+  EXPECT_LT((v->upper_to_plate.translation_mm - d->record.plate->upper.toy_to_plate.translation_mm).norm(), 0.01);
+  EXPECT_LT((v->base_to_plate.translation_mm - d->record.plate->base.toy_to_plate.translation_mm).norm(), 0.01);
   EXPECT_LT(v->upper.fit.rms_mm, 0.05);
 }
 

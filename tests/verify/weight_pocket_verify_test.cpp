@@ -58,7 +58,8 @@ class WeightPocketPrusaSlicer : public ::testing::Test {
     ASSERT_FALSE(gcode_.empty()) << "prusa-slicer failed";
   }
   static nlohmann::json doc() { return nlohmann::json::parse(read_text(folder_ + "/design.json")); }
-  static Result<DesignRecord> record() { return load_design_record(folder_ + "/design.json"); }
+  static Result<DesignRecord> record() { return record::read_design_record(folder_ + "/design.json"); }
+  static Result<Design> loaded() { return load_design(folder_ + "/design.json"); }
 
   static std::unique_ptr<test::TempDir> dir_;
   static std::string folder_, gcode_, design_err_;
@@ -167,16 +168,16 @@ TEST_F(WeightPocketPrusaSlicer, ThePauseGoesBeforeTheFirstLayerOverTheRoof) {
 
 TEST_F(WeightPocketPrusaSlicer, VerifyCountsTheWeightThatIsNotInTheGcode) {
   need_gcode();
-  Result<DesignRecord> design = record();
-  ASSERT_TRUE(design);
+  Result<Design> loaded_design = loaded();
+  ASSERT_TRUE(loaded_design) << loaded_design.error().describe();
+  const DesignRecord* design = &loaded_design->record;
   gcode::ReadOptions options;
-  options.bead_below_nozzle = true;
-  Result<VerifyReport> with = verify_print(gcode_, *design, options);
+  Result<VerifyReport> with = verify_print(gcode_, *loaded_design, options);
   ASSERT_TRUE(with) << with.error().describe();
-  DesignRecord no_ball = *design;
-  no_ball.weight_pocket.reset();
+  Design no_ball = *loaded_design;
+  no_ball.record.weight_pocket.reset();
   Result<VerifyReport> without = verify_print(gcode_, no_ball, options);
-  ASSERT_TRUE(without);
+  ASSERT_TRUE(without) << without.error().describe();
   const double ball = design->weight_pocket->weight.mass_g();
   EXPECT_NEAR(with->check.base.mass_g, with->base.mass.mass_g + ball, 1e-9);
   // What L's G-code deposits compares with L's designed plastic, not with plastic and ball.
