@@ -115,7 +115,6 @@ struct PartSums {
   std::size_t retracts = 0, unretracts = 0;
   std::map<std::uint32_t, double> by_object;  // object label index
   std::map<long, double> by_layer_height_um;
-  std::map<std::size_t, std::array<double, 2>> by_layer;
   double lowest = 1e300, highest = -1e300;
 };
 
@@ -167,9 +166,6 @@ class Worker {
                std::size_t layer, long height_um, const Vec3& toy, const Vec3& d_toy, double v,
                double f) {
     PartSums& ps = sums_[p];
-    std::array<double, 2>& l = ps.by_layer[layer];
-    if (cls == static_cast<std::size_t>(gcode::FeatureClass::kSparseInfill)) l[0] += v;
-    l[1] += v;
     const PlacedPart& part = parts_[p];
     ps.by_class[cls].add(toy, d_toy, v, f);
     if (part.region_of) {
@@ -292,10 +288,6 @@ Attribution attribute_toolpath(const gcode::Toolpath& path, const gcode::LayerTa
     for (const PartSums* w : {static_cast<const PartSums*>(&s), &o}) {
       for (const auto& [object, v] : w->by_object) pm.volume_by_object_label_mm3[path.objects[object]] += v;
       for (const auto& [um, v] : w->by_layer_height_um) pm.volume_by_layer_height_um[um] += v;
-      for (const auto& [layer, v] : w->by_layer) {
-        std::array<double, 2>& into = pm.sparse_and_all_by_layer_mm3[layer];
-        into[0] += v[0], into[1] += v[1];
-      }
     }
     const double lo = std::min(s.lowest, o.lowest), hi = std::max(s.highest, o.highest);
     pm.lowest_z_mm = lo <= hi ? lo : 0.0;

@@ -40,8 +40,6 @@ struct PartMaterial {
   double outer_wall_mm3 = 0.0;                               // under an outer-wall label
   // Volume by the height of the layer it was laid in, in whole µm.
   std::map<long, double> volume_by_layer_height_um;
-  // Per layer (index into the LayerTable): sparse infill and all material, mm³.
-  std::map<std::size_t, std::array<double, 2>> sparse_and_all_by_layer_mm3;
 };
 
 struct Attribution {

@@ -92,31 +92,7 @@ Status walls_match(const record::DesignRecord& design, const PrintFacts& f) {
                                 walls, design.settings.print.perimeters, design.settings.print.perimeters, std::round(walls)));
 }
 
-// U prints cut face down: its first layers are its bottom skin, solid, and sparse infill starts
-// above them. More solid layers can come from the shape (a narrow part has no room for
-// infill); fewer only from another setting.
-Status bottom_skin_matches(const record::DesignRecord& design, const PrintFacts& f) {
-  if (design.settings.print.bottom_layers <= 0) return ok_status();
-  const int solid = bottom_solid_layers(*f.upper);
-  if (solid < 0 || solid >= design.settings.print.bottom_layers) return ok_status();
-  return make_error(ErrorCode::kInvalidArgument,
-                    fmt::format("U's bottom skin is {} solid layer{} where the design assumed {}: "
-                                "use {} bottom layers, as the design's print profile says",
-                                solid, solid == 1 ? "" : "s", design.settings.print.bottom_layers,
-                                design.settings.print.bottom_layers));
-}
-
 }  // namespace
-
-int bottom_solid_layers(const PartMaterial& part) {
-  int solid = 0;
-  for (const auto& [layer, v] : part.sparse_and_all_by_layer_mm3) {
-    if (v[1] <= 0) continue;
-    if (v[0] > 0.02 * v[1]) return solid;
-    ++solid;
-  }
-  return -1;  // never any sparse infill: nothing to tell
-}
 
 double main_layer_height_mm(const PartMaterial& part) {
   long best = 0;
@@ -137,7 +113,6 @@ Status check_print_matches(const record::DesignRecord& design, const PrintFacts&
   if (Status s = layer_height_matches(design, facts); !s.ok()) return s;
   if (Status s = filament_plausible(design, facts); !s.ok()) return s;
   if (Status s = walls_match(design, facts); !s.ok()) return s;
-  if (Status s = bottom_skin_matches(design, facts); !s.ok()) return s;
   return ok_status();
 }
 

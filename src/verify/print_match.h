@@ -3,7 +3,7 @@
 // registration checks): the layer height, the infill levels the modifiers make, and a
 // filament diameter that was assumed rather than read. A mismatch is an error that names its
 // cause and what to do, never a verdict on the wrong toy (docs/gcode_attribution.md). Walls
-// are counted from their volume, the bottom skin from the layers without sparse infill.
+// are counted from their volume.
 
 #include <string>
 #include <vector>
@@ -30,10 +30,6 @@ double main_layer_height_mm(const PartMaterial& part);
 // The walls' count as printed: wall volume over outer-wall volume (inner walls are a little
 // shorter, gap fill adds), 0 without outer walls.
 double printed_walls(const PartMaterial& part);
-
-// How many of the part's lowest layers hold no sparse infill (its bottom skin, printed flat
-// on the bed); −1 when no layer has any.
-int bottom_solid_layers(const PartMaterial& part);
 
 // Errors: kInvalidArgument naming the first mismatch found.
 Status check_print_matches(const record::DesignRecord& design, const PrintFacts& facts);

@@ -336,17 +336,6 @@ TEST_F(VerifySlicers, CuraWithThreeWallsIsRefusedNamingTheWalls) {
   EXPECT_NE(r.err.find("walls where the design assumed 2"), std::string::npos) << r.err;
 }
 
-TEST_F(VerifySlicers, CuraWithAThinnerBottomSkinIsRefusedNamingIt) {
-  if (!have_program("CuraEngine")) GTEST_SKIP() << "CuraEngine is not installed";
-  const std::string& gcode = cura("0.2", "", "2");
-  ASSERT_FALSE(gcode.empty());
-  test::CommandResult r = verify_cli(gcode, {"--filament-diameter", "1.75"});
-  EXPECT_EQ(r.exit_code, 3) << r.err << r.out;
-  EXPECT_NE(r.err.find("bottom skin is 2 solid layers where the design assumed 4"),
-            std::string::npos)
-      << r.err;
-}
-
 TEST_F(VerifySlicers, PlainStlsWithoutTheModifiersAreRefused) {
   NEED_PRUSA();
   // --merge: without it, each STL is sliced on its own into the same -o file.
@@ -371,11 +360,13 @@ TEST_F(VerifySlicers, AnotherDesignsGcodeIsRefused) {
 
 TEST_F(VerifySlicers, AGcodePostProcessedForAnotherDesignIsRefused) {
   NEED_PRUSA();
-  // The same toy designed again into another folder (its record differs by a byte).
+  // The same toy designed again with another setting: its record differs in one field.
   const std::string again = dir_->file("again");
   fs::create_directories(again);
   for (const char* f : {"upper.stl", "base.stl"}) fs::copy_file(folder_ + "/" + f, again + "/" + f);
-  std::ofstream(again + "/design.json") << read_text(design()) << " ";
+  nlohmann::json record = nlohmann::json::parse(read_text(design()));
+  record["settings"]["margin_limit"] = record["settings"]["margin_limit"].get<double>() - 0.01;
+  std::ofstream(again + "/design.json") << record.dump(2);
   const std::string gcode = dir_->file("processed_for_again.gcode");
   fs::copy_file(defaults(), gcode);
   test::CommandResult pp = test::run_command(
