@@ -163,8 +163,7 @@ class Worker {
 
   // A piece of a deposit on part p (toy frame: midpoint, direction and length).
   void on_part(std::size_t p, const gcode::LabelRun& labels, std::size_t cls, bool outer,
-               std::size_t layer, long height_um, const Vec3& toy, const Vec3& d_toy, double v,
-               double f) {
+               long height_um, const Vec3& toy, const Vec3& d_toy, double v, double f) {
     PartSums& ps = sums_[p];
     const PlacedPart& part = parts_[p];
     ps.by_class[cls].add(toy, d_toy, v, f);
@@ -216,8 +215,7 @@ class Worker {
       if (!lookups_[p]->holds_all(a, b, layer, &ta, &tb)) continue;
       const Vec3 dt = (tb - ta) / n;
       for (int k = 0; k < n; ++k)
-        on_part(p, labels, cls, outer, layer, height_um, ta + (tb - ta) * ((k + 0.5) / n), dt, v,
-                f);
+        on_part(p, labels, cls, outer, height_um, ta + (tb - ta) * ((k + 0.5) / n), dt, v, f);
       return;
     }
     const Vec3 dp = d / n;
@@ -231,7 +229,7 @@ class Worker {
         continue;
       }
       const Vec3 d_toy = parts_[static_cast<std::size_t>(p)].toy_to_plate.rotation.transpose() * dp;
-      on_part(static_cast<std::size_t>(p), labels, cls, outer, layer, height_um, toy, d_toy, v, f);
+      on_part(static_cast<std::size_t>(p), labels, cls, outer, height_um, toy, d_toy, v, f);
     }
   }
 
@@ -262,7 +260,8 @@ Attribution attribute_toolpath(const gcode::Toolpath& path, const gcode::LayerTa
   // Two halves of the moves on two threads (the reading is done: both cores are free).
   const std::size_t n = path.moves.size();
   const std::size_t half = n < 100000 ? n : n / 2;
-  Worker first(path, layers, parts, slicers, options), second(path, layers, parts, slicers, options);
+  Worker first(path, layers, parts, slicers, options),
+      second(path, layers, parts, slicers, options);
   std::thread other;
   if (half < n) other = std::thread([&] { second.run(half, n); });
   first.run(0, half);
@@ -286,7 +285,8 @@ Attribution attribute_toolpath(const gcode::Toolpath& path, const gcode::LayerTa
     pm.unretracts = s.unretracts + o.unretracts;
     pm.outer_wall_mm3 = s.outer_wall + o.outer_wall;
     for (const PartSums* w : {static_cast<const PartSums*>(&s), &o}) {
-      for (const auto& [object, v] : w->by_object) pm.volume_by_object_label_mm3[path.objects[object]] += v;
+      for (const auto& [object, v] : w->by_object)
+        pm.volume_by_object_label_mm3[path.objects[object]] += v;
       for (const auto& [um, v] : w->by_layer_height_um) pm.volume_by_layer_height_um[um] += v;
     }
     const double lo = std::min(s.lowest, o.lowest), hi = std::max(s.highest, o.highest);

@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
+#include "core/rigid_transform.h"
 #include "gcode/measure.h"
 #include "gcode/toolpath.h"
 #include "mesh/triangle_mesh.h"
-#include "core/rigid_transform.h"
 
 namespace rolypoly::verify {
 

@@ -23,12 +23,13 @@ std::string percent_list(std::vector<double> percents) {
 
 Status layer_height_matches(const record::DesignRecord& design, const PrintFacts& f) {
   if (design.settings.print.layer_height_mm <= 0 || f.layer_height_mm <= 0) return ok_status();
-  if (std::abs(f.layer_height_mm - design.settings.print.layer_height_mm) <= 0.015) return ok_status();
+  if (std::abs(f.layer_height_mm - design.settings.print.layer_height_mm) <= 0.015)
+    return ok_status();
   return make_error(ErrorCode::kInvalidArgument,
                     fmt::format("{:.2f} mm layers; the design assumed {:.2f} mm: use {:.2f} mm "
                                 "layers or design with a {:.2f} mm print profile",
-                                f.layer_height_mm, design.settings.print.layer_height_mm, design.settings.print.layer_height_mm,
-                                f.layer_height_mm));
+                                f.layer_height_mm, design.settings.print.layer_height_mm,
+                                design.settings.print.layer_height_mm, f.layer_height_mm));
 }
 
 // Cura's G-code without a diameter gets 2.85 mm; a file made for 1.75 mm filament then puts
@@ -47,7 +48,8 @@ Status filament_plausible(const record::DesignRecord& design, const PrintFacts& 
       fmt::format("the G-code does not state its filament diameter; with {:.2f} mm its walls "
                   "carry {:.2f} times the plastic of a {:.2f} × {:.2f} mm line, as if the "
                   "filament were {:.2f} mm: give --filament-diameter {}",
-                  f.filament_diameter_mm, ratio, design.settings.print.line_width_mm, f.layer_height_mm, implied,
+                  f.filament_diameter_mm, ratio, design.settings.print.line_width_mm,
+                  f.layer_height_mm, implied,
                   std::abs(implied - 1.75) < std::abs(implied - 2.85) ? "1.75" : "2.85"));
 }
 
@@ -89,7 +91,8 @@ Status walls_match(const record::DesignRecord& design, const PrintFacts& f) {
                     fmt::format("U is printed with about {:.1f} walls where the design assumed {}: "
                                 "use {} perimeters (walls), as the design's print profile says, or "
                                 "design with a print profile of {:.0f}",
-                                walls, design.settings.print.perimeters, design.settings.print.perimeters, std::round(walls)));
+                                walls, design.settings.print.perimeters,
+                                design.settings.print.perimeters, std::round(walls)));
 }
 
 }  // namespace

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "core/result.h"
-#include "verify/attribution.h"
 #include "record/design_record.h"
+#include "verify/attribution.h"
 #include "verify/verify.h"
 
 namespace rolypoly::verify {

@@ -16,9 +16,9 @@
 #include <vector>
 
 #include "core/result.h"
+#include "core/rigid_transform.h"
 #include "gcode/toolpath.h"
 #include "mesh/triangle_mesh.h"
-#include "core/rigid_transform.h"
 
 namespace rolypoly::verify {
 
@@ -33,11 +33,11 @@ struct PartToFind {
 };
 
 struct PartFit {
-  RigidTransform toy_to_plate;       // p_plate = R p_toy + t, R = Rz(yaw)·F
-  double yaw_deg = 0.0;        // in [0, 360)
-  double rms_mm = 0.0;         // of the outer walls about their mean depth, points within 0.5 mm
-  double wall_inset_mm = 0.0;  // mean depth of the outer wall inside the outline
-  double far_fraction = 0.0;   // outer-wall points more than 0.5 mm from the outline
+  RigidTransform toy_to_plate;  // p_plate = R p_toy + t, R = Rz(yaw)·F
+  double yaw_deg = 0.0;         // in [0, 360)
+  double rms_mm = 0.0;          // of the outer walls about their mean depth, points within 0.5 mm
+  double wall_inset_mm = 0.0;   // mean depth of the outer wall inside the outline
+  double far_fraction = 0.0;    // outer-wall points more than 0.5 mm from the outline
   std::size_t points = 0, layers = 0;
   std::vector<std::string> object_labels;  // labels open on these outer walls
   double moved_from_guess_mm = 0.0;        // how far the part lies from design.json's placement

@@ -118,12 +118,10 @@ struct VerifyReport {
 // Measures `gcode_path` against the design.
 // Errors: kIo/kParse/kLimit reading the G-code; kInvalidArgument when the G-code does not
 // print this design (the cause named) or its filament diameter is unknown.
-Result<VerifyReport> verify_print(const std::filesystem::path& gcode_path,
-                                  const Design& design, const VerifyOptions& options,
-                                  const ProgressFn& progress = {});
+Result<VerifyReport> verify_print(const std::filesystem::path& gcode_path, const Design& design,
+                                  const VerifyOptions& options, const ProgressFn& progress = {});
 // The same with the filament diameter of `read` (its other fields are not used).
-Result<VerifyReport> verify_print(const std::filesystem::path& gcode_path,
-                                  const Design& design, const gcode::ReadOptions& read,
-                                  const ProgressFn& progress = {});
+Result<VerifyReport> verify_print(const std::filesystem::path& gcode_path, const Design& design,
+                                  const gcode::ReadOptions& read, const ProgressFn& progress = {});
 
 }  // namespace rolypoly::verify

@@ -79,17 +79,15 @@ std::string fit_text(const char* name, const PartFit& f) {
 
 }  // namespace
 
-Result<VerifyReport> verify_print(const std::filesystem::path& gcode_path,
-                                  const Design& design, const gcode::ReadOptions& read,
-                                  const ProgressFn& progress) {
+Result<VerifyReport> verify_print(const std::filesystem::path& gcode_path, const Design& design,
+                                  const gcode::ReadOptions& read, const ProgressFn& progress) {
   VerifyOptions options;
   options.filament_diameter_mm = read.filament_diameter_mm;
   return verify_print(gcode_path, design, options, progress);
 }
 
-Result<VerifyReport> verify_print(const std::filesystem::path& gcode_path,
-                                  const Design& design, const VerifyOptions& options,
-                                  const ProgressFn& progress) {
+Result<VerifyReport> verify_print(const std::filesystem::path& gcode_path, const Design& design,
+                                  const VerifyOptions& options, const ProgressFn& progress) {
   const std::string name = gcode_path.string();
   if (!design.upper_mesh || !design.base_mesh)
     return make_error(ErrorCode::kInvalidArgument,
@@ -214,8 +212,9 @@ Result<VerifyReport> verify_print(const std::filesystem::path& gcode_path,
   const PartMaterial& um = att.parts[0];
   const PartMaterial& bm = att.parts[1];
   // Each part weighs at its own filament's density (design.json settings.materials).
-  for (auto [pm, part, density] : {std::tuple{&um, &report.upper, rec.settings.material.density_g_cm3},
-                                   std::tuple{&bm, &report.base, rec.settings.base_material.density_g_cm3}}) {
+  for (auto [pm, part, density] :
+       {std::tuple{&um, &report.upper, rec.settings.material.density_g_cm3},
+        std::tuple{&bm, &report.base, rec.settings.base_material.density_g_cm3}}) {
     part->by_class = pm->by_class;
     for (const gcode::FeatureTotals& t : pm->by_class) part->model += t;
     part->mass = mass::mass_properties(part->model.volume, density);
@@ -258,8 +257,10 @@ Result<VerifyReport> verify_print(const std::filesystem::path& gcode_path,
   }
 
   // The toy.
-  const mass::Moments upper_g = mass_moments(report.upper.model.volume, rec.settings.material.density_g_cm3);
-  mass::Moments base_g = mass_moments(report.base.model.volume, rec.settings.base_material.density_g_cm3);
+  const mass::Moments upper_g =
+      mass_moments(report.upper.model.volume, rec.settings.material.density_g_cm3);
+  mass::Moments base_g =
+      mass_moments(report.base.model.volume, rec.settings.base_material.density_g_cm3);
   if (!fits.second.yaw_observed) base_g = worst_turn(base_g, upper_g);
   const mass::Moments weight = design::weight_moments(rec.weight_pocket);
   if (rec.weight_pocket)

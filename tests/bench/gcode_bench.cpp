@@ -20,9 +20,9 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <functional>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -201,10 +201,9 @@ const ToyInput& bunny_toy() {
     if (std::system(design.c_str()) != 0)
       return {std::nullopt, std::nullopt, "rolypoly design failed, see " + log.string()};
     const fs::path part = gcode.string() + ".part";
-    const std::string slice = "prusa-slicer --export-gcode --dont-arrange -o " +
-                              shell_quoted(part.string()) + " " +
-                              shell_quoted((folder / "toy.3mf").string()) + " >>" +
-                              shell_quoted(log.string()) + " 2>&1";
+    const std::string slice =
+        "prusa-slicer --export-gcode --dont-arrange -o " + shell_quoted(part.string()) + " " +
+        shell_quoted((folder / "toy.3mf").string()) + " >>" + shell_quoted(log.string()) + " 2>&1";
     if (std::system(slice.c_str()) != 0 || !fs::exists(part))
       return {std::nullopt, std::nullopt, "prusa-slicer failed, see " + log.string()};
     std::error_code ec;

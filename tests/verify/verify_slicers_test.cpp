@@ -128,8 +128,8 @@ class VerifySlicers : public ::testing::Test {
     auto it = gcode_.find(name);
     if (it != gcode_.end()) return it->second;
     const std::string out = folder_ + "/" + name + ".gcode";
-    std::vector<std::string> argv = {kCli, "slice", folder_, "--slicer", "cura-engine", "-o", out,
-                                     "-q"};
+    std::vector<std::string> argv = {kCli,          "slice", folder_, "--slicer",
+                                     "cura-engine", "-o",    out,     "-q"};
     if (layer_mm != "0.2" || !walls.empty() || !bottom.empty()) {
       const std::string wrapper = dir_->file(name + ".sh");
       std::ofstream w(wrapper);
@@ -241,8 +241,12 @@ TEST_F(VerifySlicers, PrusaSlicerBuiltInDefaultsAgreeWithTheIndependentAnalysis)
   Result<VerifyReport> v = verified(defaults());
   ASSERT_TRUE(v);
   auto d = load_design(design());
-  EXPECT_LT((v->upper_to_plate.translation_mm - d->record.plate->upper.toy_to_plate.translation_mm).norm(), 0.01);
-  EXPECT_LT((v->base_to_plate.translation_mm - d->record.plate->base.toy_to_plate.translation_mm).norm(), 0.01);
+  EXPECT_LT((v->upper_to_plate.translation_mm - d->record.plate->upper.toy_to_plate.translation_mm)
+                .norm(),
+            0.01);
+  EXPECT_LT(
+      (v->base_to_plate.translation_mm - d->record.plate->base.toy_to_plate.translation_mm).norm(),
+      0.01);
   EXPECT_LT(v->upper.fit.rms_mm, 0.05);
 }
 

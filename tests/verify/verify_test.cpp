@@ -67,7 +67,8 @@ TEST_F(VerifyPrusaSlicer, SlicedSpotRightsItselfWithinFifteenPercentOfTheDesigne
   Result<VerifyReport> r = verify_print(gcode_, *design, options);
   ASSERT_TRUE(r) << r.error().message;
   EXPECT_TRUE(r->check.rights_itself()) << design::to_string(r->check.balance);
-  const double designed = design->record.result.check.upper.mass_g + design->record.result.check.base.mass_g;
+  const double designed =
+      design->record.result.check.upper.mass_g + design->record.result.check.base.mass_g;
   EXPECT_NEAR(r->check.whole.mass_g, designed, 0.15 * designed);
   EXPECT_NEAR(r->upper.mass.mass_g, design->record.result.check.upper.mass_g,
               0.15 * design->record.result.check.upper.mass_g);
@@ -76,8 +77,8 @@ TEST_F(VerifyPrusaSlicer, SlicedSpotRightsItselfWithinFifteenPercentOfTheDesigne
   // Registered: L's centre of mass is on its axis at about ⅔ h... below h.
   EXPECT_NEAR(r->base.mass.center_of_mass_mm.x(), 0.0, 0.3);
   EXPECT_NEAR(r->base.mass.center_of_mass_mm.y(), 0.0, 0.3);
-  EXPECT_NEAR(r->base.mass.center_of_mass_mm.z(), design->record.result.check.base.center_of_mass_mm.z(),
-              0.5);
+  EXPECT_NEAR(r->base.mass.center_of_mass_mm.z(),
+              design->record.result.check.base.center_of_mass_mm.z(), 0.5);
   EXPECT_GT(r->upper.mass.center_of_mass_mm.z(), design->record.base.shape.height_mm());
   EXPECT_NEAR(r->check.whole.center_of_mass_mm.z(),
               design->record.result.check.whole.center_of_mass_mm.z(), 2.0);
@@ -149,7 +150,8 @@ TEST(VerifyCuraEngine, SlicedSpotRightsItselfWithItsCentreOfMassOnTheAxis) {
   Result<VerifyReport> r = verify_print(folder + "/toy.cura.gcode", *design, options);
   ASSERT_TRUE(r) << r.error().message;
   EXPECT_TRUE(r->check.rights_itself());
-  const double designed = design->record.result.check.upper.mass_g + design->record.result.check.base.mass_g;
+  const double designed =
+      design->record.result.check.upper.mass_g + design->record.result.check.base.mass_g;
   EXPECT_NEAR(r->check.whole.mass_g, designed, 0.15 * designed);
   EXPECT_LT(r->check.off_axis_mm, 0.5);
   EXPECT_NEAR(r->check.whole.center_of_mass_mm.z(),

@@ -58,7 +58,9 @@ class WeightPocketPrusaSlicer : public ::testing::Test {
     ASSERT_FALSE(gcode_.empty()) << "prusa-slicer failed";
   }
   static nlohmann::json doc() { return nlohmann::json::parse(read_text(folder_ + "/design.json")); }
-  static Result<DesignRecord> record() { return record::read_design_record(folder_ + "/design.json"); }
+  static Result<DesignRecord> record() {
+    return record::read_design_record(folder_ + "/design.json");
+  }
   static Result<Design> loaded() { return load_design(folder_ + "/design.json"); }
 
   static std::unique_ptr<test::TempDir> dir_;
