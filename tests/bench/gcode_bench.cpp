@@ -186,10 +186,14 @@ const ToyInput& bunny_toy() {
   static const ToyInput input = []() -> ToyInput {
     const fs::path folder = cache_dir() / "bunny_toy_150mm";
     const fs::path gcode = folder / "toy.gcode";
-    if (fs::exists(gcode)) return {gcode, folder / "design.json", ""};
+    // A cached toy of an older design.json format is designed again.
+    if (fs::exists(gcode) && verify::load_design(folder / "design.json"))
+      return {gcode, folder / "design.json", ""};
     if (!fs::exists(kBunny)) return {std::nullopt, std::nullopt, kBunny.string() + " not found"};
     if (std::system("command -v prusa-slicer >/dev/null 2>&1") != 0)
       return {std::nullopt, std::nullopt, "prusa-slicer is not installed"};
+    std::error_code stale;
+    fs::remove_all(folder, stale);
     const fs::path log = cache_dir() / "bunny_toy.log";
     std::fprintf(stderr, "designing and slicing the bunny's toy into %s (a few minutes)\n",
                  folder.c_str());

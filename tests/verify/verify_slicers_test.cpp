@@ -177,22 +177,39 @@ class VerifySlicers : public ::testing::Test {
     return test::run_command(argv);
   }
 
+  // A slicer's G-code of this suite (never edited after it is made): its analyses are kept.
+  static bool is_slice(const std::string& gcode) {
+    for (const auto& [name, path] : gcode_)
+      if (path == gcode) return true;
+    return false;
+  }
+
   static Result<test::ReferenceAnalysis> reference(const std::string& gcode,
                                                    std::optional<double> diameter = {}) {
+    static std::map<std::string, Result<test::ReferenceAnalysis>> kept;
+    const std::string key = gcode + "|" + std::to_string(diameter.value_or(0.0));
+    if (auto it = kept.find(key); it != kept.end()) return it->second;
     auto parts = test::reference_parts_of_design(folder_);
     if (!parts) return parts.error();
     test::ReferenceOptions o;
     o.filament_diameter_mm = diameter;
-    return test::analyse_gcode_reference(gcode, *parts, o);
+    Result<test::ReferenceAnalysis> r = test::analyse_gcode_reference(gcode, *parts, o);
+    if (is_slice(gcode)) kept.emplace(key, r);
+    return r;
   }
 
   static Result<VerifyReport> verified(const std::string& gcode,
                                        std::optional<double> diameter = {}) {
-    auto d = load_design(design());
+    static std::map<std::string, Result<VerifyReport>> kept;
+    const std::string key = gcode + "|" + std::to_string(diameter.value_or(0.0));
+    if (auto it = kept.find(key); it != kept.end()) return it->second;
+    static const Result<Design> d = load_design(design());
     if (!d) return d.error();
     VerifyOptions o;
     o.filament_diameter_mm = diameter;
-    return verify_print(gcode, *d, o);
+    Result<VerifyReport> r = verify_print(gcode, *d, o);
+    if (is_slice(gcode)) kept.emplace(key, r);
+    return r;
   }
 
   // verify against the reference: per part mass, the toy's centre of mass and mass.
