@@ -68,7 +68,10 @@ mass::Moments worst_turn(const mass::Moments& base, const mass::Moments& upper) 
 
 std::string fit_text(const char* name, const PartFit& f) {
   std::string labels;
-  for (const std::string& l : f.object_labels) labels += (labels.empty() ? "" : ", ") + l;
+  for (const std::string& l : f.object_labels) {
+    if (!labels.empty()) labels += ", ";
+    labels += l;
+  }
   return fmt::format(
       "{} at ({:.2f}, {:.2f}) mm turned {:.2f}°{} (outer walls {:.3f} mm rms from the mesh, "
       "{:.1f} % off it{})",
