@@ -31,7 +31,7 @@ struct PostprocessArgs {
   std::optional<double> filament_diameter_mm;
   bool check_only = false;
   bool no_correct = false;
-  double max_lean_deg = 1.5;
+  double max_lean_deg = design::kDefaultMaxLeanDeg;
   bool json = false;
   bool quiet = false;
 };

@@ -27,7 +27,7 @@ struct VerifyArgs {
   std::string gcode_path;
   std::string design_path;
   std::optional<double> filament_diameter_mm;
-  double max_lean_deg = 1.5;
+  double max_lean_deg = design::kDefaultMaxLeanDeg;
   bool json = false;
   bool quiet = false;
 };

@@ -301,7 +301,7 @@ Result<PostprocessResult> postprocess_gcode(const std::filesystem::path& gcode,
   result.verdict_line = v.line();
   result.rights_itself = v.verdict == verify::Verdict::kRightsItself;
   const design::ToyCheck& c = final_report.check;
-  if (v.verdict == verify::Verdict::kDoesNotRightItself) {
+  if (v.verdict == verify::Verdict::kFalls) {
     result.problem = fmt::format(
         "the printed toy would not right itself ({}): its centre of mass is {:.2f} mm high, "
         "{:.2f} mm above the righting point {:.2f} mm{}. Re-design with a flatter base "

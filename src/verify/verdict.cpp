@@ -2,21 +2,7 @@
 
 #include <fmt/format.h>
 
-#include <cassert>
-
 namespace rolypoly::verify {
-
-std::string_view to_string(Verdict v) {
-  switch (v) {
-    case Verdict::kRightsItself:
-      return "rights itself";
-    case Verdict::kLeans:
-      return "rights itself but leans";
-    case Verdict::kDoesNotRightItself:
-      return "does not right itself";
-  }
-  return "does not right itself";
-}
 
 std::string VerdictSummary::line() const {
   const std::string lean =
@@ -28,19 +14,13 @@ std::string VerdictSummary::line() const {
 }
 
 VerdictSummary judge(const design::ToyCheck& check, double max_lean_deg) {
-  assert(max_lean_deg > 0 && "judge needs a positive allowed lean");
   VerdictSummary v;
   v.lean_deg = check.lean_deg;
   v.max_lean_deg = max_lean_deg;
   v.off_axis_mm = check.off_axis_mm;
   v.margin_mm = check.margin_mm;
   v.margin_ratio = check.margin_ratio;
-  if (!check.rights_itself())
-    v.verdict = Verdict::kDoesNotRightItself;
-  else if (check.lean_deg > max_lean_deg)
-    v.verdict = Verdict::kLeans;
-  else
-    v.verdict = Verdict::kRightsItself;
+  v.verdict = design::stance_of(check, max_lean_deg);
   return v;
 }
 

@@ -5,24 +5,20 @@
 // margin (docs/gcode_attribution.md).
 
 #include <string>
-#include <string_view>
 
+#include "design/stance.h"
 #include "design/toy_check.h"
 
 namespace rolypoly::verify {
 
-enum class Verdict {
-  kRightsItself,
-  kLeans,  // rights itself, but rests leaning more than the allowed lean
-  kDoesNotRightItself,
-};
-
-std::string_view to_string(Verdict v);  // "rights itself", "rights itself but leans", ...
+// The printed toy's stance (design/stance.h: one classification for the design and the print).
+using Verdict = design::Stance;
+using design::to_string;
 
 struct VerdictSummary {
-  Verdict verdict = Verdict::kDoesNotRightItself;
-  double lean_deg = 0.0;      // rest lean from the centre of mass off the axis
-  double max_lean_deg = 1.5;  // the allowed lean
+  Verdict verdict = Verdict::kFalls;
+  double lean_deg = 0.0;  // rest lean from the centre of mass off the axis
+  double max_lean_deg = design::kDefaultMaxLeanDeg;  // the allowed lean
   double off_axis_mm = 0.0;
   double margin_mm = 0.0;  // righting point less the centre of mass's height
   double margin_ratio = 0.0;

@@ -28,6 +28,7 @@
 #include "core/result.h"
 #include "core/rigid_transform.h"
 #include "core/vec.h"
+#include "design/stance.h"
 #include "design/toy_check.h"
 #include "design/weight_pocket.h"
 #include "gcode/measure.h"
@@ -93,8 +94,8 @@ struct PartMeasure {
 };
 
 struct VerifyOptions {
-  std::optional<double> filament_diameter_mm;  // overrides the file's
-  double max_lean_deg = 1.5;                   // a rest lean beyond this: "leans"
+  std::optional<double> filament_diameter_mm;        // overrides the file's
+  double max_lean_deg = design::kDefaultMaxLeanDeg;  // a rest lean beyond this: "leans"
   // The parts' placement found before (postprocess measures its corrected file with the
   // registration of the original): registration is then skipped.
   std::optional<std::pair<PartFit, PartFit>> registration;

@@ -34,7 +34,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kBunny = fs::path(ROLYPOLY_SHARED_MESHES_DIR) / "bunny_576k.stl";
+// ../shared/meshes, or the folder ROLYPOLY_MESHES names (a worktree's ../shared is not the
+// checkout's).
+fs::path bunny_path() {
+  if (const char* dir = std::getenv("ROLYPOLY_MESHES"); dir != nullptr && dir[0] != '\0')
+    return fs::path(dir) / "bunny_576k.stl";
+  return fs::path(ROLYPOLY_SHARED_MESHES_DIR) / "bunny_576k.stl";
+}
+const fs::path kBunny = bunny_path();
 
 fs::path cache_dir() {
   if (const char* dir = std::getenv("ROLYPOLY_BENCH_CACHE"); dir != nullptr && *dir != '\0')

@@ -108,7 +108,7 @@ TEST(Verdict, ThreeWordsFromTheBalanceAndTheAllowedLean) {
        {"rights itself but leans", "lean 1.00°", "0.050 mm off the axis", "margin 2.90 mm"})
     EXPECT_NE(line.find(part), std::string::npos) << line;
   c.balance = design::Balance::kFalls;
-  EXPECT_EQ(judge(c, 90.0).verdict, Verdict::kDoesNotRightItself);
+  EXPECT_EQ(judge(c, 90.0).verdict, Verdict::kFalls);
 }
 
 }  // namespace
