@@ -352,6 +352,11 @@ void Protocol::handle_line(std::string_view line, TimeMs now) {
     capture_lines_.emplace_back(r.text);
   }
   if (r.kind != ReplyKind::kOk && r.kind != ReplyKind::kBusy) answered_since_progress_ = true;
+  if (resync_.active && handle_resync_reply(r, now)) {
+    check_job_finished(now);
+    pump(now);
+    return;
+  }
   switch (r.kind) {
     case ReplyKind::kEmpty:
       return;
@@ -367,7 +372,8 @@ void Protocol::handle_line(std::string_view line, TimeMs now) {
       break;
     case ReplyKind::kError:
       last_progress_ = now;
-      swallow_oks_ = 0;
+      // The ok after an error answers it, whether its Resend arrives intact or not.
+      swallow_oks_ = r.error != ErrorKind::kOther && config_.resend_sends_ok ? 1 : 0;
       pending_error_ = static_cast<int>(r.error);
       if (r.error == ErrorKind::kOther) {
         emit({EventKind::kWarning, std::string(r.text)});
@@ -412,15 +418,11 @@ void Protocol::handle_line(std::string_view line, TimeMs now) {
       handle_action(r, now);
       break;
     case ReplyKind::kFirmware:
-      if (resync_.active) {
-        resync_.report_seen = true;  // the re-synchronising M115: its ok comes next
-        break;
-      }
       firmware_.name = std::string(r.name);
       apply_firmware_defaults();
       break;
     case ReplyKind::kCapability:
-      if (!resync_.active) handle_capability(r);
+      handle_capability(r);
       break;
     case ReplyKind::kEcho:
       if (contains(r.text, "Unknown command")) {
@@ -432,7 +434,9 @@ void Protocol::handle_line(std::string_view line, TimeMs now) {
     case ReplyKind::kUnknown:
       // Possibly a garbled ok: it must not be taken for the ok that answers a resend.
       ++counters_.unknown_lines;
-      swallow_oks_ = 0;
+      // A garbled ok must not be taken for the one that answers a resend, but a garbled line
+      // right after an Error, longer than an ok, is its Resend: the ok after it is the error's.
+      if (pending_error_ == 0 || r.text.size() <= 3) swallow_oks_ = 0;
       emit({EventKind::kMessage, std::string(r.text)});
       break;
   }

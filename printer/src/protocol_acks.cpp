@@ -11,20 +11,6 @@ void Protocol::handle_ok(const Reply& reply, TimeMs now) {
   ++counters_.oks;
   // Klipper answers M115 on its ok line: "ok FIRMWARE_NAME:Klipper FIRMWARE_VERSION:...".
   const std::size_t fw = reply.text.find("FIRMWARE_NAME:");
-  if (resync_.active) {
-    // Which ok answers which line is unknown until the re-synchronising M115 is answered:
-    // count them (protocol_resend.cpp).
-    last_progress_ = now;
-    if (swallow_oks_ > 0 && !reply.temperatures.any()) {
-      --swallow_oks_;
-      return;
-    }
-    swallow_oks_ = 0;
-    ++resync_.oks;
-    if (fw != std::string_view::npos) resync_.report_seen = true;
-    if (resync_.report_seen) finish_resync(now);
-    return;
-  }
   if (fw != std::string_view::npos) {
     std::string_view name = reply.text.substr(fw + 14);
     name = name.substr(0, std::min(name.find(" FIRMWARE_VERSION"), name.find(" SOURCE_CODE_URL")));

@@ -16,9 +16,7 @@ void Protocol::handle_resend(long number, TimeMs now) {
   ++counters_.resends;
   if (resync_.active &&
       (number > next_number_ || history_.empty() || number < history_.front().number)) {
-    // An old line the firmware refused before our M110 reached it (or, if the M110 was lost,
-    // one of ours): counted, it says how many of the old lines it took.
-    ++resync_.refusals;
+    // Counted by handle_resync_reply; here only when an Error's grace ran out.
     ++counters_.stale_resends_ignored;
     emit({EventKind::kResend, "stale, ignored (re-synchronising)", number});
     return;
@@ -156,10 +154,88 @@ void Protocol::resync_greet(TimeMs now) {
   last_progress_ = now;
 }
 
+bool Protocol::handle_resync_reply(const Reply& r, TimeMs now) {
+  const bool ahead =
+      r.number > next_number_ || history_.empty() || r.number < history_.front().number;
+  switch (r.kind) {
+    case ReplyKind::kError:
+      if (r.error == ErrorKind::kOther) return false;
+      last_progress_ = now;
+      error_last_line_ = -1;  // no grace: the Resend, or the count, covers it
+      swallow_oks_ = config_.resend_sends_ok ? 1 : 0;
+      pending_error_ = static_cast<int>(r.error);
+      if (r.error == ErrorKind::kChecksum) {
+        // Marlin checks an old line's number before its checksum, and M110's checksum only:
+        // a checksum error is one of ours. If it asks for a line never sent, our M110 was
+        // refused, and everything refused after it is ours too: the count of old lines is
+        // complete. (Its Resend says which; see below.)
+        resync_.error_open = false;
+        return true;
+      }
+      if (resync_.counting) ++resync_.refusals;
+      resync_.error_open = true;
+      return true;
+    case ReplyKind::kResend:
+      if (!ahead) {
+        // Ours: M115 corrupted after M110 was taken. Resent as any line.
+        resync_.error_open = false;
+        return false;
+      }
+      last_progress_ = now;
+      swallow_oks_ = config_.resend_sends_ok ? 1 : 0;
+      ++counters_.resends;
+      ++counters_.stale_resends_ignored;
+      if (pending_error_ == static_cast<int>(ErrorKind::kChecksum)) {
+        if (resync_.counting) {
+          resync_.counting = false;
+          // Our M110 and what followed it were refused: they make no ok. Greet again.
+          history_.clear();
+          acked_ = cursor_ = high_water_ = 0;
+          resync_.host_lines -= 2;
+          resync_greet(now);
+          emit({EventKind::kResend, "our M110 was refused: re-synchronising again", r.number});
+        }
+      } else if (resync_.counting && !resync_.error_open) {
+        ++resync_.refusals;  // its Error line was garbled
+      }
+      resync_.error_open = false;
+      pending_error_ = 0;
+      emit({EventKind::kResend, "stale, ignored (re-synchronising)", r.number});
+      return true;
+    case ReplyKind::kUnknown:
+      // A garbled line: an ok with a byte changed is still an ok; a garbled Resend leaves the
+      // ok after it to be swallowed.
+      ++counters_.unknown_lines;
+      if (r.text.size() > 3) return true;
+      [[fallthrough]];
+    case ReplyKind::kOk:
+      ++counters_.oks;
+      last_progress_ = now;
+      if (r.temperatures.any()) temperatures_ = r.temperatures;
+      if (swallow_oks_ > 0 && !r.temperatures.any()) {
+        --swallow_oks_;
+        return true;
+      }
+      swallow_oks_ = 0;
+      ++resync_.oks;
+      if (r.text.find("FIRMWARE_NAME:") != std::string_view::npos) resync_.report_seen = true;
+      if (resync_.report_seen) finish_resync(now);
+      return true;
+    case ReplyKind::kFirmware:
+      resync_.report_seen = true;  // the re-synchronising M115: its ok comes next
+      return true;
+    case ReplyKind::kCapability:
+      return true;
+    default:
+      return false;
+  }
+}
+
 void Protocol::finish_resync(TimeMs now) {
-  // Both counts are exact when nothing else went wrong; a lost ok or a line lost in an
-  // overflowing buffer makes one of them too small, never too large, and a smaller count
-  // resends a line the firmware may have run rather than skip one it did not.
+  // Two counts of the lines taken, both exact when nothing else went wrong. A lost ok makes
+  // the second too small; a line lost whole (a receive buffer overflowing) makes no request
+  // and the first too large. The smaller errs towards resending a line the firmware ran
+  // rather than skipping one it did not.
   const auto in_flight_old = static_cast<long>(resync_.old_in_flight);
   const long by_refusals = in_flight_old - resync_.refusals;
   const long by_oks = resync_.oks - resync_.host_lines;
@@ -179,8 +255,13 @@ void Protocol::finish_resync(TimeMs now) {
     }
   }
   emit({EventKind::kMessage,
-        fmt::format("re-synchronised: the printer took {} of the {} lines in flight", taken,
-                    in_flight_old)});
+        fmt::format("re-synchronised: the printer took {} of the {} lines in flight{}", taken,
+                    in_flight_old,
+                    by_oks == by_refusals
+                        ? std::string()
+                        : fmt::format(" (the counts disagree: {} by its requests, {} by its "
+                                      "oks; the smaller is taken)",
+                                      by_refusals, by_oks))});
   for (std::size_t i = taken; i < old.size(); ++i) {
     const Sent& s = old[i];
     if (s.renumbers || (s.probe && s.job_index < 0)) continue;  // a new probe goes if needed

@@ -62,6 +62,7 @@ void Protocol::tick_error_grace(TimeMs now) {
   // that forgets one, or a request garbled on the wire): the firmware wants the next line.
   const long wanted = error_last_line_ + 1;
   error_last_line_ = -1;
+  swallow_oks_ = 0;  // an ok that answered the error has come by now
   emit({EventKind::kWarning,
         fmt::format("the printer reported an error after line {} and asked for nothing: "
                     "resending from line {}",

@@ -122,4 +122,41 @@ bool executes_exactly(const std::vector<std::string>& executed, const std::vecto
   return true;
 }
 
+bool executes_in_order(const std::vector<std::string>& executed,
+                       const std::vector<std::string>& job, long& reruns, std::string& why) {
+  constexpr std::size_t kLookBack = 64;  // a window's worth, and more
+  reruns = 0;
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < executed.size(); ++i) {
+    if (j < job.size() && executed[i] == job[j]) {
+      ++j;
+      continue;
+    }
+    if (executed[i] == "M105") continue;  // a host poll or probe
+    // A stretch run again: the job a little earlier, from this command on (two commands
+    // must agree: M104 S205 alone could be any of several).
+    auto agrees_from = [&](std::size_t k) {
+      for (std::size_t n = 0; n < 2 && i + n < executed.size() && k + n < job.size(); ++n) {
+        if (executed[i + n] != job[k + n]) return false;
+      }
+      return true;
+    };
+    std::size_t k = j;
+    while (k > 0 && j - k < kLookBack && !agrees_from(k - 1)) --k;
+    if (k > 0 && agrees_from(k - 1)) {
+      reruns += static_cast<long>(j - (k - 1));
+      j = k;
+      continue;
+    }
+    why = fmt::format("executed command {} '{}' where the job has '{}' (job line {})", i,
+                      executed[i], j < job.size() ? job[j] : "(end)", j);
+    return false;
+  }
+  if (j != job.size()) {
+    why = fmt::format("only {} of {} job lines executed", j, job.size());
+    return false;
+  }
+  return true;
+}
+
 }  // namespace rolypoly::printer

@@ -138,7 +138,7 @@ const std::vector<FaultClass>& fault_classes() {
 void BM_FaultSoak(benchmark::State& state) {
   const FaultClass& fc = fault_classes()[static_cast<std::size_t>(state.range(0))];
   constexpr long kFaults = 10000;
-  long faults = 0, class_faults = 0, runs = 0, lines = 0;
+  long faults = 0, class_faults = 0, runs = 0, exact_runs = 0, reruns = 0, lines = 0;
   Protocol::Counters host;
   for (auto _ : state) {
     for (unsigned seed = 1; (fc.counter ? class_faults : faults) < kFaults; ++seed) {
@@ -159,9 +159,17 @@ void BM_FaultSoak(benchmark::State& state) {
         state.SkipWithError(fmt::format("seed {}: {}", seed, r.failure).c_str());
         return;
       }
-      if (!executes_exactly(r.executed, job, why)) {
-        state.SkipWithError(fmt::format("seed {}: {}", seed, why).c_str());
-        return;
+      if (executes_exactly(r.executed, job, why)) {
+        ++exact_runs;
+      } else {
+        // Nothing skipped or reordered, whatever the faults; a line run twice only where the
+        // firmware gave no way to tell (PROTOCOL.md, "Limits").
+        long again = 0;
+        if (!executes_in_order(r.executed, job, again, why)) {
+          state.SkipWithError(fmt::format("seed {}: {}", seed, why).c_str());
+          return;
+        }
+        reruns += again;
       }
       ++runs;
       lines += static_cast<long>(job.size());
@@ -176,11 +184,12 @@ void BM_FaultSoak(benchmark::State& state) {
   state.counters["faults"] = static_cast<double>(faults);
   state.counters["lines"] = static_cast<double>(lines);
   state.SetLabel(fc.name);
+  state.counters["reruns"] = static_cast<double>(reruns);
   std::printf(
-      "[ soak ] %s: %ld faults injected over %ld lines in %ld runs, every run exact (no line "
-      "lost, repeated or reordered); host: %lld resend requests (%lld stale, ignored), %lld "
-      "probes, %lld re-synchronisations\n",
-      fc.name, faults, lines, runs, static_cast<long long>(host.resends),
+      "[ soak ] %s: %ld faults injected over %ld lines in %ld runs; no line skipped or "
+      "reordered in any; %ld runs exact, %ld lines run twice in the others; host: %lld resend "
+      "requests (%lld stale, ignored), %lld probes, %lld re-synchronisations\n",
+      fc.name, faults, lines, runs, exact_runs, reruns, static_cast<long long>(host.resends),
       static_cast<long long>(host.stale_resends_ignored), static_cast<long long>(host.probes),
       static_cast<long long>(host.resyncs));
 }

@@ -217,6 +217,7 @@ class Protocol {
   void resync(long asked, TimeMs now);
   void resync_greet(TimeMs now);
   void finish_resync(TimeMs now);
+  bool handle_resync_reply(const Reply& reply, TimeMs now);  // false: not its business
   void count_episode();
 
   // protocol_timers.cpp: timeouts, probes, polls.
@@ -272,12 +273,15 @@ class Protocol {
   int resyncs_without_progress_ = 0;
   // A re-synchronisation under way (protocol_resend.cpp): the lines from the first
   // unacknowledged one on when the firmware asked for a line never sent, and what came back
-  // since. Each old line the firmware refused made one request; each it took makes one ok.
+  // since. Each old line the firmware refused made one request, all before the answer to our
+  // M110; each it took makes one ok.
   struct Resync {
     bool active = false;
     std::vector<Sent> old;
     std::size_t old_in_flight = 0;  // how many of `old` had been sent
-    int refusals = 0;               // requests for lines never sent
+    int refusals = 0;               // requests for lines never sent, one per refused old line
+    bool counting = true;           // false once our M110 was refused: the rest are ours
+    bool error_open = false;        // an Error line counted, its Resend still to come
     int oks = 0;                    // oks that answer no request
     int host_lines = 0;             // its M110s and M115s (each makes an ok when taken)
     bool report_seen = false;       // M115's FIRMWARE_NAME: the ok after it ends it

@@ -32,6 +32,12 @@ SimResult simulate(const EmulatorConfig& printer_config, const ProtocolConfig& h
 bool executes_exactly(const std::vector<std::string>& executed, const std::vector<std::string>& job,
                       std::string& why);
 
+// Whether `executed` runs `job` in order with nothing skipped, allowing stretches run again
+// (the host resent lines the firmware had run: it could not tell); `reruns` counts the lines
+// run twice. Else why not.
+bool executes_in_order(const std::vector<std::string>& executed,
+                       const std::vector<std::string>& job, long& reruns, std::string& why);
+
 // Moves, an M104 now and then, and job M105s (whose "ok T:" acknowledges all before it).
 std::vector<std::string> synthetic_job(int lines, unsigned seed);
 
