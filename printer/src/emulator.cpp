@@ -148,6 +148,8 @@ void Emulator::run() {
       tx += model_.take_output(now);
       busy = model_.busy();
       if (model_.disconnected()) {
+        // Unplugged: udev removes the by-id link before anything else can take the old name.
+        if (!config_.link_path.empty()) ::unlink(config_.link_path.c_str());
         ::close(master_fd_);
         master_fd_ = -1;
         if (!model_.reenumerating()) return;

@@ -3,7 +3,9 @@
 #include "printer/print_session.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -253,22 +255,37 @@ Status PrintSession::reconnect(const SessionHooks& hooks, const Error& why) {
                               options_.reconnect_s));
   }
   bool give_up = false;
-  auto found = wait_for_same_printer(options_.port, options_.reconnect_s, [&] {
-    if (hooks.poll) hooks.poll();
-    give_up = cancel_requested_;
-    return !give_up;
-  });
-  if (!found.ok()) return found.error();
-  options_.port.path = *found;
-  restart_from(first);
-  ++reconnects_;
-  if (hooks.info) {
-    hooks.info(fmt::format("the printer is back on {}: resuming at file line {} ({})", *found,
-                           original_.source_lines[static_cast<std::size_t>(first)],
-                           layer_text(original_, first)));
+  const TimeMs deadline = monotonic_ms() + static_cast<TimeMs>(options_.reconnect_s) * 1000;
+  for (;;) {
+    const auto left_s =
+        static_cast<int>(std::max<TimeMs>(1, (deadline - monotonic_ms() + 999) / 1000));
+    auto found = wait_for_same_printer(options_.port, left_s, [&] {
+      if (hooks.poll) hooks.poll();
+      give_up = cancel_requested_;
+      return !give_up;
+    });
+    if (!found.ok()) return found.error();
+    options_.port.path = *found;
+    restart_from(first);
+    if (hooks.info) {
+      hooks.info(fmt::format("the printer is back on {}: resuming at file line {} ({})", *found,
+                             original_.source_lines[static_cast<std::size_t>(first)],
+                             layer_text(original_, first)));
+    }
+    // The board may still be booting: give the handshake its retries.
+    Status s = connect(hooks);
+    if (s.ok()) {
+      ++reconnects_;
+      return s;
+    }
+    // Not ours yet (the port appeared and went again, or is still being set up): wait on.
+    if (s.error().code != ErrorCode::kDevice || monotonic_ms() >= deadline) return s;
+    if (hooks.warning) hooks.warning(s.error().message + "; waiting on");
+    streamer_.reset();
+    protocol_.reset();
+    port_.reset();
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
-  // The board may still be booting: give the handshake its retries.
-  return connect(hooks);
 }
 
 void PrintSession::restart_from(std::int64_t original_index) {
