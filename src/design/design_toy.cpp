@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <string_view>
 
 #include <fmt/core.h>
 
@@ -14,6 +15,9 @@
 
 namespace rolypoly::design {
 namespace {
+
+constexpr std::string_view kShiftNotePrefix =
+    "no infill puts the centre of mass on the axis: U is shifted";
 
 struct Sizes {
   double lattice_mm;
@@ -47,6 +51,17 @@ UpperPart summarize_upper(const mass::Moments& fixed_mass_u,
 }
 
 }  // namespace
+
+std::string shift_note(const Vec2& shift_mm) {
+  if (!(shift_mm.norm() > 1e-9)) return {};
+  return fmt::format("{} {:.2f} mm ({:+.2f}, {:+.2f}) mm on the base", kShiftNotePrefix,
+                     shift_mm.norm(), shift_mm.x(), shift_mm.y());
+}
+
+void update_shift_note(Design& d) {
+  std::erase_if(d.notes, [](const std::string& n) { return n.starts_with(kShiftNotePrefix); });
+  if (std::string note = shift_note(d.shift_mm); !note.empty()) d.notes.push_back(note);
+}
 
 mesh::TriangleMesh cells_mesh(const mass::Grid& g, const std::vector<std::size_t>& cells) {
   std::vector<char> in(g.size(), 0);
@@ -84,226 +99,378 @@ mesh::TriangleMesh cells_mesh(const mass::Grid& g, const std::vector<std::size_t
   return m;
 }
 
-Result<Design> design_toy(const PreparedUpper& upper, const DesignSettings& s,
-                          const ProgressFn& progress) {
-  // Each part's own density (g/mm³): U's shell and infill, L's plastic and the peg on it.
-  const double rho_u = s.upper_density_g_cm3() / 1000.0;
-  const double rho_l = s.base_density_g_cm3() / 1000.0;
-  const mass::ShellThickness shell{s.print.wall_thickness_mm(), s.print.top_thickness_mm(),
-                                   s.print.bottom_thickness_mm()};
-  const Sizes sizes = choose_sizes(s, upper.height_mm, shell.wall_mm);
-  Design d;
-  d.upper = upper;
-  d.upper_density_g_cm3 = s.upper_density_g_cm3();
-  d.base_density_g_cm3 = s.base_density_g_cm3();
-  d.notes = upper.notes;
-  d.lattice_mm = sizes.lattice_mm;
+namespace {
 
-  // Regions: cells of a grid through U's interior (U frame, anchored at the interface).
-  report_progress(progress, "mass properties", 0.0);
-  const mass::Moments u_solid = mass::solid_moments(upper.mesh);
+// U's regions: the sparse-infill part of each grid cell that has any, in U's frame
+// (anchored at the interface), with U's solid and the shell around them.
+struct UpperRegions {
+  mass::Moments solid;
+  mass::Grid grid;
+  std::vector<std::size_t> cells;     // grid index of each region
+  std::vector<mass::Moments> infill;  // sparse-infill volume moments of each region
+  mass::Moments infill_total;
+  mass::Moments shell() const { return solid - infill_total; }
+};
+
+UpperRegions upper_regions(const PreparedUpper& upper, const mass::ShellThickness& shell,
+                           const Sizes& sizes, const ProgressFn& progress) {
+  UpperRegions r;
+  r.solid = mass::solid_moments(upper.mesh);
   const mass::InfillSamples samples =
       mass::sample_infill(upper.mesh, Vec3::Zero(), sizes.lattice_mm, shell, progress);
   const mesh::BoundingBox box = mesh::bounding_box(upper.mesh);
-  const mass::Grid grid_u = mass::grid_covering(box.min, box.max, sizes.cell_mm, Vec3::Zero(), 0.0);
-  const std::vector<mass::Moments> cell_infill = mass::bin_samples(samples, grid_u);
-  std::vector<std::size_t> region_cells;
-  std::vector<mass::Moments> regions;
-  mass::Moments infill_total;
+  r.grid = mass::grid_covering(box.min, box.max, sizes.cell_mm, Vec3::Zero(), 0.0);
+  const std::vector<mass::Moments> cell_infill = mass::bin_samples(samples, r.grid);
   for (std::size_t c = 0; c < cell_infill.size(); ++c) {
     if (cell_infill[c].zeroth <= 0) continue;
-    region_cells.push_back(c);
-    regions.push_back(cell_infill[c]);
-    infill_total += cell_infill[c];
+    r.cells.push_back(c);
+    r.infill.push_back(cell_infill[c]);
+    r.infill_total += cell_infill[c];
   }
-  const mass::Moments shell_volume = u_solid - infill_total;
-  d.upper_volume_mm3 = u_solid.zeroth;
-  d.infill_volume_mm3 = infill_total.zeroth;
-  d.shell_volume_mm3 = shell_volume.zeroth;
-  if (regions.empty())
+  return r;
+}
+
+// The lattice and grid counts over U's bounding box, refused before any memory is taken.
+Status check_work(const PreparedUpper& upper, const DesignSettings& s, const Sizes& sizes) {
+  const Vec3 size = mesh::bounding_box(upper.mesh).size();
+  auto count = [&](double step) {
+    return (size.x() / step + 1) * (size.y() / step + 1) * (size.z() / step + 1);
+  };
+  const double points = count(sizes.lattice_mm), cells = count(sizes.cell_mm);
+  if (points > s.max_lattice_points || cells > s.max_grid_cells)
+    return make_error(
+        ErrorCode::kLimit,
+        fmt::format("U is {:.0f} × {:.0f} × {:.0f} mm: its infill lattice would have {:.2g} points "
+                    "and its region grid {:.2g} cells (limits {:.2g} and {:.2g}); is the model in "
+                    "the units it was read in? Check --units, or give --height",
+                    size.x(), size.y(), size.z(), points, cells, s.max_lattice_points,
+                    s.max_grid_cells));
+  return ok_status();
+}
+
+// What every pass of the design shares.
+struct DesignProblem {
+  DesignProblem(const PreparedUpper& u, const DesignSettings& s) : upper(u), settings(s) {}
+  const PreparedUpper& upper;
+  const DesignSettings& settings;
+  double rho_u = 0.0, rho_l = 0.0;  // each part's own density, g/mm³ (U; L and the peg on it)
+  UpperRegions regions;
+  mass::Moments movable_mass_u;  // fixed-density mass that moves with U: shell, peg in socket
+  double phi_min = 0.0, phi_max = 1.0;
+  double pocket_wall_mm = 0.0;
+  double base_min_height_mm = 0.0;
+};
+
+// The outcome of alternating Phase 2 and Phase 1 until neither changes.
+struct Alternation {
+  BaseFit fit;
+  Vec2 shift = Vec2::Zero();
+  std::vector<double> phi;
+  int rounds = 0;
+};
+
+// The weight as Phase 2 sees it: a fixed mass on the axis, in a pocket placed for the last
+// round's base (or, in the first round, a nearly flat one). Raises limits.min_height_mm to
+// the height the pocket needs at curvature `pocket_a`.
+Result<AxisMass> weight_axis_mass(const DesignProblem& p, const std::optional<WeightPocket>& pocket,
+                                  double pocket_a, BaseLimits& limits) {
+  const WeightSpec& weight = *p.settings.weight;
+  const double least = least_base_height_mm(pocket_a, weight, p.pocket_wall_mm);
+  limits.min_height_mm = std::max(p.base_min_height_mm, least * (1.0 + 1e-9));
+  WeightPocket provisional;
+  if (pocket) {
+    provisional = *pocket;
+  } else {
+    Result<WeightPocket> flat =
+        place_pocket(weight, BaseShape{pocket_a, std::sqrt(least / pocket_a)}, p.pocket_wall_mm);
+    if (!flat) return flat.error();
+    provisional = *flat;
+  }
+  const mass::Moments net = pocket_mass_moments(provisional, p.rho_l);
+  if (!(net.zeroth > 0) || !(net.first.z() >= 0))
+    return make_error(ErrorCode::kInfeasible,
+                      fmt::format("the weight {} ({:.2f} g) is not heavier than the plastic its "
+                                  "cavity removes ({:.2f} g): it cannot lower the centre of mass; "
+                                  "use a denser weight (steel, coins)",
+                                  weight.name, weight.mass_g(), weight.mass_g() - net.zeroth));
+  return AxisMass{net.zeroth, net.first.z()};
+}
+
+// Phase 1 for the base `shape`: the infill fractions (and U's shift) that put the centre of
+// mass on the axis as low as possible.
+Result<InfillSolution> solve_phase1(const DesignProblem& p, const BaseShape& shape,
+                                    const std::optional<WeightPocket>& pocket) {
+  Result<mesh::TriangleMesh> plain_base =
+      base_mesh(shape, std::nullopt, {}, cavity_in_base(pocket));
+  if (!plain_base) return plain_base.error();
+  InfillProblem problem;
+  const Vec3 lift(0, 0, shape.height_mm());
+  for (const mass::Moments& r : p.regions.infill)
+    problem.region_volumes.push_back(r.translated(lift));
+  problem.movable_fixed_mass = p.movable_mass_u.translated(lift);
+  problem.base_fixed_mass = p.rho_l * mass::solid_moments(*plain_base) + weight_moments(pocket);
+  problem.density_g_mm3 = p.rho_u;
+  problem.min_fraction = p.phi_min;
+  problem.max_fraction = p.phi_max;
+  return solve_infill(problem);
+}
+
+// Phase 2 (the base) and Phase 1 (the infill) in turn, until neither changes. A weight's
+// pocket depends on the base's curvature (how low a wall allows it): each round places it in
+// the last round's base, so Phase 2 sees it as a fixed mass on the axis, and the base must be
+// tall enough for it. The alternation settles both together.
+Result<Alternation> alternate_phases(const DesignProblem& p, BaseLimits& limits,
+                                     const ProgressFn& progress) {
+  const DesignSettings& s = p.settings;
+  Alternation out;
+  out.phi.assign(p.regions.infill.size(), p.phi_min);
+  std::optional<WeightPocket> pocket;
+  double pocket_a = 1e-4;  // curvature the pocket was last placed for: first, nearly flat
+  for (out.rounds = 1; out.rounds <= s.max_rounds; ++out.rounds) {
+    report_progress(progress, "optimising", static_cast<double>(out.rounds) / s.max_rounds);
+    UpperPart summary =
+        summarize_upper(p.movable_mass_u, p.regions.infill, out.phi, p.rho_u, p.upper);
+    summary.density_g_cm3 = s.upper_density_g_cm3();
+    AxisMass extra;
+    if (s.weight) {
+      Result<AxisMass> weight = weight_axis_mass(p, pocket, pocket_a, limits);
+      if (!weight) return weight.error();
+      extra = *weight;
+    }
+    Result<BaseFit> next = fit_base(summary, s.base_density_g_cm3(), s.weights, limits, extra);
+    if (!next) {
+      if (!s.weight || next.error().code != ErrorCode::kInfeasible) return next.error();
+      Error e = next.error();
+      e.message += fmt::format(
+          " (the pocket for {} needs a base at least {:.1f} mm high: a smaller weight needs "
+          "less)",
+          s.weight->name, limits.min_height_mm);
+      return e;
+    }
+    if (s.weight) {
+      Result<WeightPocket> placed = place_pocket(*s.weight, next->shape, p.pocket_wall_mm);
+      pocket_a = next->shape.a_per_mm;
+      if (!placed) {
+        // Phase 2 kept the last round's least height, and the curvature has changed since:
+        // raise the least height for this curvature and go round again.
+        if (out.rounds == s.max_rounds) return placed.error();
+        out.fit = *next;
+        continue;
+      }
+      pocket = *placed;
+    }
+    Result<InfillSolution> solution = solve_phase1(p, next->shape, pocket);
+    if (!solution) return solution.error();
+
+    double change = 0;
+    for (std::size_t i = 0; i < out.phi.size(); ++i)
+      change = std::max(change, std::abs(solution->fractions[i] - out.phi[i]));
+    const bool base_same =
+        out.rounds > 1 &&
+        std::abs(next->shape.a_per_mm - out.fit.shape.a_per_mm) <= 1e-9 * out.fit.shape.a_per_mm &&
+        std::abs(next->shape.radius_mm - out.fit.shape.radius_mm) <= 1e-7;
+    out.phi = solution->fractions;
+    out.shift = solution->shift_mm;
+    out.fit = *next;
+    if (base_same && change <= 1e-7) break;
+  }
+  out.rounds = std::min(out.rounds, s.max_rounds);
+  return out;
+}
+
+// The nominal % of each region as the slicer will get it (to 0.1 %).
+std::vector<double> region_nominals(const DesignProblem& p, const std::vector<double>& phi) {
+  std::vector<double> nominal;
+  for (double f : phi)
+    nominal.push_back(std::round(p.settings.density.nominal_for_fraction(f) * 10.0) / 10.0);
+  return nominal;
+}
+
+// Levels of a few mm³ (under kTinyLevelMm3 and under 1 % of U's sparse infill) join the
+// level nearest in density: each level is a modifier mesh for the slicer, and one of a few
+// cells is noise to it. Returns the new nominals; `merged` counts the levels that went.
+constexpr double kTinyLevelMm3 = 50.0;
+std::vector<double> merge_tiny_levels(const DesignProblem& p, std::vector<double> nominal,
+                                      int& merged) {
+  merged = 0;
+  for (;;) {
+    std::map<long, double> volume;  // by nominal × 10
+    for (std::size_t i = 0; i < nominal.size(); ++i)
+      volume[std::lround(nominal[i] * 10.0)] += p.regions.infill[i].zeroth;
+    if (volume.size() < 2) return nominal;
+    const double total = p.regions.infill_total.zeroth;
+    auto tiny = volume.end();
+    for (auto it = volume.begin(); it != volume.end(); ++it)
+      if (it->second < kTinyLevelMm3 && it->second < 0.01 * total &&
+          (tiny == volume.end() || it->second < tiny->second))
+        tiny = it;
+    if (tiny == volume.end()) return nominal;
+    auto next = std::next(tiny);
+    auto into = tiny == volume.begin() ? next
+                : next == volume.end() ? std::prev(tiny)
+                : next->first - tiny->first <= tiny->first - std::prev(tiny)->first
+                    ? next
+                    : std::prev(tiny);
+    for (double& n : nominal)
+      if (std::lround(n * 10.0) == tiny->first) n = into->first / 10.0;
+    ++merged;
+  }
+}
+
+// U's volume moments (U frame) with every region's sparse infill at its printed fraction.
+mass::Moments printed_upper_volume(const DesignProblem& p, const std::vector<double>& nominal) {
+  mass::Moments upper_volume = p.regions.solid;
+  for (std::size_t i = 0; i < p.regions.infill.size(); ++i)
+    upper_volume -=
+        (1.0 - p.settings.density.fraction_for_nominal(nominal[i])) * p.regions.infill[i];
+  return upper_volume;
+}
+
+// The density levels with their meshes; `d.grid` is already in the toy frame.
+void place_levels(const DesignProblem& p, const std::vector<double>& nominal, Design& d) {
+  std::map<long, InfillLevel> by_level;
+  d.cell_fraction.assign(d.grid.size(), 0.0);
+  for (std::size_t i = 0; i < p.regions.infill.size(); ++i) {
+    const double printed = p.settings.density.fraction_for_nominal(nominal[i]);
+    d.cell_fraction[p.regions.cells[i]] = printed;
+    InfillLevel& level = by_level[std::lround(nominal[i] * 10.0)];
+    level.nominal_percent = nominal[i];
+    level.fraction = printed;
+    level.cells.push_back(p.regions.cells[i]);
+    level.infill_volume_mm3 += p.regions.infill[i].zeroth;
+  }
+  for (auto& [key, level] : by_level) {
+    level.region = cells_mesh(d.grid, level.cells);
+    d.levels.push_back(std::move(level));
+  }
+}
+
+// The toy the alternation settled on, from its actual meshes: pocket, levels, U placed and
+// L with its peg, and the check of the whole.
+Status finish_design(const DesignProblem& p, const Alternation& a, Design& d) {
+  const DesignSettings& s = p.settings;
+  const PreparedUpper& upper = p.upper;
+  d.rounds = a.rounds;
+  d.base = a.fit.shape;
+  d.base_fit = a.fit;
+  d.shift_mm = a.shift;
+  if (s.weight) {
+    Result<WeightPocket> placed = place_pocket(*s.weight, d.base, p.pocket_wall_mm);
+    if (!placed) return placed.error();
+    d.pocket = *placed;
+    d.notes.push_back(fmt::format(
+        "weight pocket: {} ({:.2f} g) in a {:.2f} mm × {:.2f} mm cavity at z {:.2f}–{:.2f} mm; "
+        "pause the print of L at plate z {:.2f} mm to put it in",
+        s.weight->name, s.weight->mass_g(), 2 * d.pocket->cavity_radius_mm,
+        d.pocket->cavity_height_mm, d.pocket->bottom_z_mm, d.pocket->top_z_mm(),
+        d.pocket->closing_plate_z_mm(d.base)));
+  }
+  if (a.shift.norm() > 1e-9) d.notes.push_back(shift_note(a.shift));
+
+  const Vec3 to_toy(a.shift.x(), a.shift.y(), d.base.height_mm());
+  d.grid = p.regions.grid;
+  d.grid.origin += to_toy;
+
+  d.upper_toy = upper.mesh;
+  for (Vec3& v : d.upper_toy.vertices) v += to_toy;
+  std::optional<PegOnBase> peg;
+  if (upper.peg.present)
+    peg = PegOnBase{upper.peg.center_mm + a.shift, upper.peg.radius_mm, upper.peg.height_mm};
+  Result<mesh::TriangleMesh> base = base_mesh(d.base, peg, {}, cavity_in_base(d.pocket));
+  if (!base) return base.error();
+  d.base_toy = std::move(*base);
+  const mass::Moments base_volume = mass::solid_moments(d.base_toy);
+  d.base_volume_mm3 = base_volume.zeroth;
+  auto check_with = [&](const std::vector<double>& nominal) {
+    return check_toy(p.rho_u * printed_upper_volume(p, nominal).translated(to_toy),
+                     p.rho_l * base_volume + weight_moments(d.pocket), d.base,
+                     upper.footprint_radius_mm);
+  };
+  std::vector<double> nominal = region_nominals(p, a.phi);
+  d.check = check_with(nominal);
+  // Tiny levels go only when the toy does not notice: the axis within 5 µm, the margin kept.
+  int merged = 0;
+  const std::vector<double> fewer = merge_tiny_levels(p, nominal, merged);
+  if (merged > 0) {
+    const ToyCheck c = check_with(fewer);
+    if (c.off_axis_mm <= d.check.off_axis_mm + 0.005 &&
+        c.margin_ratio <= std::max(s.margin, d.check.margin_ratio) + 1e-9 &&
+        c.rights_itself() == d.check.rights_itself()) {
+      nominal = fewer;
+      d.check = c;
+      d.notes.push_back(fmt::format(
+          "{} density level(s) of under {:.0f} mm³ of infill merged into the nearest level (the "
+          "centre of mass stays within 5 µm of where it was)",
+          merged, kTinyLevelMm3));
+    }
+  }
+  place_levels(p, nominal, d);
+  if (upper.footprint_radius_mm > d.base.radius_mm + 1e-9)
     d.notes.push_back(
+        fmt::format("U's footprint ({:.1f} mm radius) overhangs the base's rim ({:.1f} mm)",
+                    upper.footprint_radius_mm, d.base.radius_mm));
+  return ok_status();
+}
+
+}  // namespace
+
+Result<Design> design_toy(const PreparedUpper& upper, const DesignSettings& s,
+                          const ProgressFn& progress) {
+  const mass::ShellThickness shell{s.print.wall_thickness_mm(), s.print.top_thickness_mm(),
+                                   s.print.bottom_thickness_mm()};
+  const Sizes sizes = choose_sizes(s, upper.height_mm, shell.wall_mm);
+  if (Status bounded = check_work(upper, s, sizes); !bounded) return bounded.error();
+  report_progress(progress, "mass properties", 0.0);
+  DesignProblem p(upper, s);
+  p.rho_u = s.upper_density_g_cm3() / 1000.0;
+  p.rho_l = s.base_density_g_cm3() / 1000.0;
+  p.regions = upper_regions(upper, shell, sizes, progress);
+  Design start;
+  start.upper = upper;
+  start.notes = upper.notes;
+  start.lattice_mm = sizes.lattice_mm;
+  start.upper_density_g_cm3 = s.upper_density_g_cm3();
+  start.base_density_g_cm3 = s.base_density_g_cm3();
+  start.upper_volume_mm3 = p.regions.solid.zeroth;
+  start.infill_volume_mm3 = p.regions.infill_total.zeroth;
+  start.shell_volume_mm3 = p.regions.shell().zeroth;
+  if (p.regions.infill.empty())
+    start.notes.push_back(
         "U is too thin for sparse infill: it prints solid, and only the base balances it");
 
   mass::Moments peg_volume;
   if (upper.peg.present)
     peg_volume = mass::solid_moments(
         cylinder_mesh(upper.peg.center_mm, upper.peg.radius_mm, 0.0, upper.peg.height_mm, 64));
-  // Everything that moves with U and has a fixed density: its shell, and the peg in its socket
-  // (printed with L, in L's material).
-  const mass::Moments movable_mass_u = rho_u * shell_volume + rho_l * peg_volume;
+  // (the peg is printed with L, in L's material)
+  p.movable_mass_u = p.rho_u * p.regions.shell() + p.rho_l * peg_volume;
 
-  const double phi_min = s.density.fraction_for_nominal(s.min_infill_percent);
-  const double phi_max = s.density.fraction_for_nominal(s.max_infill_percent);
-  if (!(phi_min > 0 && phi_min <= phi_max))
+  p.phi_min = s.density.fraction_for_nominal(s.min_infill_percent);
+  p.phi_max = s.density.fraction_for_nominal(s.max_infill_percent);
+  if (!(p.phi_min > 0 && p.phi_min <= p.phi_max))
     return make_error(
         ErrorCode::kInvalidArgument,
         fmt::format("--min-infill {:.1f} % maps to a volume fraction of {:.3f} in density profile "
                     "\"{}\"; choose a minimum the profile covers",
-                    s.min_infill_percent, phi_min, s.density.name));
+                    s.min_infill_percent, p.phi_min, s.density.name));
 
   BaseLimits limits;
   limits.max_radius_mm = 0.5 * std::min(s.printer.bed_x_mm, s.printer.bed_y_mm) - 5.0;
   limits.max_total_height_mm = s.printer.max_height_mm;
   limits.margin = s.margin;
+  p.pocket_wall_mm = pocket_wall_mm(s.print.wall_thickness_mm(), s.print.top_thickness_mm(),
+                                    s.print.bottom_thickness_mm());
+  p.base_min_height_mm = limits.min_height_mm;
 
   // The closed forms of Phase 2 and the tessellated meshes the toy is verified on differ
   // by a few parts in 10⁵; the limit is tightened by that difference until the verified
   // toy meets the margin the user asked for.
-  // A weight's pocket depends on the base's curvature (how low a wall allows it): each round
-  // places it in the last round's base, so Phase 2 sees it as a fixed mass on the axis, and
-  // the base must be tall enough for it. The alternation settles both together.
-  const double pocket_wall = pocket_wall_mm(s.print.wall_thickness_mm(), s.print.top_thickness_mm(),
-                                            s.print.bottom_thickness_mm());
-  const double base_min_height = limits.min_height_mm;
-  const Design start = d;
+  Design d;
   for (int pass = 0; pass < 4; ++pass) {
+    Result<Alternation> settled = alternate_phases(p, limits, progress);
+    if (!settled) return settled.error();
     d = start;
-    std::vector<double> phi(regions.size(), phi_min);
-    BaseFit fit;
-    Vec2 shift = Vec2::Zero();
-    std::optional<WeightPocket> pocket;
-    double pocket_a = 1e-4;  // curvature the pocket was last placed for: first, nearly flat
-    for (d.rounds = 1; d.rounds <= s.max_rounds; ++d.rounds) {
-      report_progress(progress, "optimising", static_cast<double>(d.rounds) / s.max_rounds);
-      UpperPart summary = summarize_upper(movable_mass_u, regions, phi, rho_u, upper);
-      summary.density_g_cm3 = s.upper_density_g_cm3();
-      AxisMass extra;
-      if (s.weight) {
-        const double least = least_base_height_mm(pocket_a, *s.weight, pocket_wall);
-        limits.min_height_mm = std::max(base_min_height, least * (1.0 + 1e-9));
-        WeightPocket provisional;
-        if (pocket) {
-          provisional = *pocket;
-        } else {
-          Result<WeightPocket> flat = place_pocket(
-              *s.weight, BaseShape{pocket_a, std::sqrt(least / pocket_a)}, pocket_wall);
-          if (!flat) return flat.error();
-          provisional = *flat;
-        }
-        const mass::Moments net = pocket_mass_moments(provisional, rho_l);
-        if (!(net.zeroth > 0) || !(net.first.z() >= 0))
-          return make_error(
-              ErrorCode::kInfeasible,
-              fmt::format("the weight {} ({:.2f} g) is not heavier than the plastic its "
-                          "cavity removes ({:.2f} g): it cannot lower the centre of mass; use "
-                          "a denser weight (steel, coins)",
-                          s.weight->name, s.weight->mass_g(), s.weight->mass_g() - net.zeroth));
-        extra = {net.zeroth, net.first.z()};
-      }
-      Result<BaseFit> next = fit_base(summary, s.base_density_g_cm3(), s.weights, limits, extra);
-      if (!next) {
-        if (!s.weight || next.error().code != ErrorCode::kInfeasible) return next.error();
-        Error e = next.error();
-        e.message += fmt::format(
-            " (the pocket for {} needs a base at least {:.1f} mm high: a smaller "
-            "weight needs less)",
-            s.weight->name, limits.min_height_mm);
-        return e;
-      }
-      const double h = next->shape.height_mm();
-      if (s.weight) {
-        Result<WeightPocket> placed = place_pocket(*s.weight, next->shape, pocket_wall);
-        pocket_a = next->shape.a_per_mm;
-        if (!placed) {
-          // Phase 2 kept the last round's least height, and the curvature has changed since:
-          // raise the least height for this curvature and go round again.
-          if (d.rounds == s.max_rounds) return placed.error();
-          fit = *next;
-          continue;
-        }
-        pocket = *placed;
-      }
-      Result<mesh::TriangleMesh> plain_base =
-          base_mesh(next->shape, std::nullopt, {}, cavity_in_base(pocket));
-      if (!plain_base) return plain_base.error();
-
-      InfillProblem problem;
-      const Vec3 lift(0, 0, h);
-      for (const mass::Moments& r : regions) problem.region_volumes.push_back(r.translated(lift));
-      problem.movable_fixed_mass = movable_mass_u.translated(lift);
-      problem.base_fixed_mass = rho_l * mass::solid_moments(*plain_base) + weight_moments(pocket);
-      problem.density_g_mm3 = rho_u;
-      problem.min_fraction = phi_min;
-      problem.max_fraction = phi_max;
-      Result<InfillSolution> solution = solve_infill(problem);
-      if (!solution) return solution.error();
-
-      double change = 0;
-      for (std::size_t i = 0; i < phi.size(); ++i)
-        change = std::max(change, std::abs(solution->fractions[i] - phi[i]));
-      const bool base_same =
-          d.rounds > 1 &&
-          std::abs(next->shape.a_per_mm - fit.shape.a_per_mm) <= 1e-9 * fit.shape.a_per_mm &&
-          std::abs(next->shape.radius_mm - fit.shape.radius_mm) <= 1e-7;
-      phi = solution->fractions;
-      shift = solution->shift_mm;
-      fit = *next;
-      if (base_same && change <= 1e-7) break;
-    }
-    d.rounds = std::min(d.rounds, s.max_rounds);
-    d.base = fit.shape;
-    d.base_fit = fit;
-    d.shift_mm = shift;
-    if (s.weight) {
-      Result<WeightPocket> placed = place_pocket(*s.weight, d.base, pocket_wall);
-      if (!placed) return placed.error();
-      d.pocket = *placed;
-      d.notes.push_back(
-          fmt::format("weight pocket: {} ({:.2f} g) in a {:.2f} mm × {:.2f} mm cavity at z "
-                      "{:.2f}–{:.2f} mm; pause "
-                      "the print of L at plate z {:.2f} mm to put it in",
-                      s.weight->name, s.weight->mass_g(), 2 * d.pocket->cavity_radius_mm,
-                      d.pocket->cavity_height_mm, d.pocket->bottom_z_mm, d.pocket->top_z_mm(),
-                      d.pocket->closing_plate_z_mm(d.base)));
-    }
-    if (shift.norm() > 1e-9)
-      d.notes.push_back(
-          fmt::format("no infill puts the centre of mass on the axis: U is shifted {:.2f} mm "
-                      "({:+.2f}, {:+.2f}) mm on the base",
-                      shift.norm(), shift.x(), shift.y()));
-
-    // The printed values: fractions as the slicer will get them (nominal % to 0.1 %).
-    const double h = d.base.height_mm();
-    const Vec3 to_toy(shift.x(), shift.y(), h);
-    std::map<long, InfillLevel> by_level;
-    d.grid = grid_u;
-    d.grid.origin += to_toy;
-    d.cell_fraction.assign(d.grid.size(), 0.0);
-    mass::Moments upper_volume = u_solid;
-    for (std::size_t i = 0; i < regions.size(); ++i) {
-      const double nominal = std::round(s.density.nominal_for_fraction(phi[i]) * 10.0) / 10.0;
-      const double printed = s.density.fraction_for_nominal(nominal);
-      d.cell_fraction[region_cells[i]] = printed;
-      upper_volume -= (1.0 - printed) * regions[i];
-      InfillLevel& level = by_level[std::lround(nominal * 10.0)];
-      level.nominal_percent = nominal;
-      level.fraction = printed;
-      level.cells.push_back(region_cells[i]);
-      level.infill_volume_mm3 += regions[i].zeroth;
-    }
-    for (auto& [key, level] : by_level) {
-      level.region = cells_mesh(d.grid, level.cells);
-      d.levels.push_back(std::move(level));
-    }
-
-    d.upper_toy = upper.mesh;
-    for (Vec3& p : d.upper_toy.vertices) p += to_toy;
-    std::optional<PegOnBase> peg;
-    if (upper.peg.present)
-      peg = PegOnBase{upper.peg.center_mm + shift, upper.peg.radius_mm, upper.peg.height_mm};
-    Result<mesh::TriangleMesh> base = base_mesh(d.base, peg, {}, cavity_in_base(d.pocket));
-    if (!base) return base.error();
-    d.base_toy = std::move(*base);
-    const mass::Moments base_volume = mass::solid_moments(d.base_toy);
-    d.base_volume_mm3 = base_volume.zeroth;
-    d.check = check_toy(rho_u * upper_volume.translated(to_toy),
-                        rho_l * base_volume + weight_moments(d.pocket), d.base,
-                        upper.footprint_radius_mm);
-    if (upper.footprint_radius_mm > d.base.radius_mm + 1e-9)
-      d.notes.push_back(
-          fmt::format("U's footprint ({:.1f} mm radius) overhangs the base's rim ({:.1f} mm)",
-                      upper.footprint_radius_mm, d.base.radius_mm));
-
+    if (Status done = finish_design(p, *settled, d); !done) return done.error();
     const double excess = d.check.margin_ratio - s.margin;
     if (excess <= 0 || d.check.margin_ratio >= 1.0) break;
     limits.margin -= excess + 1e-7;

@@ -34,6 +34,10 @@ struct DesignSettings {
   double cell_mm = 0.0;     // region grid cell; 0: from the toy's size
   double lattice_mm = 0.0;  // infill sampling lattice; 0: from the toy's size
   int max_rounds = 30;
+  // Bounds on the work, checked before it starts (README "Limits on untrusted input"): the
+  // infill sampling lattice over U's bounding box, and the region grid.
+  double max_lattice_points = 1.5e8;
+  double max_grid_cells = 2e6;
   std::optional<WeightSpec> weight;  // a weight in a pocket of L (--weight-pocket)
 
   const print_model::Material& upper_material() const { return material; }
@@ -77,11 +81,17 @@ struct Design {
 };
 
 // Preconditions: upper.mesh is a closed solid; settings profiles are valid.
-// Fails with kInfeasible when no base meets the constraints, or L cannot hold the weight
-// (message says what to change). With a weight, both phases and the check count it and the
-// plastic its cavity removes; base_toy has the cavity.
+// Fails with kLimit, before any work, when the lattice or the grid would exceed the settings'
+// bounds (a model in the wrong units); with kInfeasible when no base meets the constraints, or L
+// cannot hold the weight (message says what to change). With a weight, both phases and the check
+// count it and the plastic its cavity removes; base_toy has the cavity.
 Result<Design> design_toy(const PreparedUpper& upper, const DesignSettings& settings,
                           const ProgressFn& progress = {});
+
+// The note on U's shift on the base, "" for none. design_toy adds it; whatever moves U
+// again (the slicer fit) calls update_shift_note, so the notes always give d.shift_mm.
+std::string shift_note(const Vec2& shift_mm);
+void update_shift_note(Design& design);
 
 // The boundary of a union of grid cells as a closed mesh.
 mesh::TriangleMesh cells_mesh(const mass::Grid& grid, const std::vector<std::size_t>& cells);
