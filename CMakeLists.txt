@@ -49,6 +49,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 pkg_check_modules(SERIALPORT REQUIRED IMPORTED_TARGET libserialport)
 pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
+# Clipper 6 (libpolyclipping-dev): polygon offsets and unions for the gluing jig.
+pkg_check_modules(POLYCLIPPING REQUIRED IMPORTED_TARGET polyclipping)
 find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
 find_library(GLPK_LIBRARY glpk REQUIRED)
 add_library(glpk::glpk UNKNOWN IMPORTED)
@@ -67,4 +69,39 @@ if(ROLYPOLY_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+# Installing (README "Installing"): the binary, its profiles and the slicer glue under one
+# prefix. The CLI finds the profiles relative to its own place (../share/rolypoly/profiles),
+# so the prefix may be any folder and may move.
 install(DIRECTORY profiles/ DESTINATION share/rolypoly/profiles)
+install(FILES slicer_plugin/cura/RolyPoly.py slicer_plugin/cura/README.md
+        DESTINATION share/rolypoly/slicer_plugin/cura)
+install(FILES slicer_plugin/prusaslicer/README.md
+        DESTINATION share/rolypoly/slicer_plugin/prusaslicer)
+install(FILES README.md examples/spot.stl DESTINATION share/doc/rolypoly)
+# rolypoly.ini names the post-processing script by its absolute path: the installed copy names
+# the binary where this install puts it (the prefix at install time, which is CPack's /usr for
+# the Debian package).
+install(CODE "
+  file(READ \"${CMAKE_CURRENT_SOURCE_DIR}/slicer_plugin/prusaslicer/rolypoly.ini\" ini)
+  string(REPLACE \"/usr/local/bin/rolypoly\" \"\${CMAKE_INSTALL_PREFIX}/bin/rolypoly\" ini \"\${ini}\")
+  set(dest \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/share/rolypoly/slicer_plugin/prusaslicer\")
+  file(MAKE_DIRECTORY \"\${dest}\")
+  file(WRITE \"\${dest}/rolypoly.ini\" \"\${ini}\")
+  message(STATUS \"Installing: \${dest}/rolypoly.ini\")
+")
+
+# cpack -G DEB: a Debian package with the binary, the profiles and the slicer plugins, its
+# library dependencies found by dpkg-shlibdeps.
+set(CPACK_PACKAGE_NAME rolypoly)
+set(CPACK_PACKAGE_VENDOR "rolypoly")
+set(CPACK_PACKAGE_CONTACT "rolypoly maintainers <rolypoly@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "turn a closed mesh into a 3D-printable roly-poly toy that rights itself")
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION graphics)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "prusa-slicer, cura-engine, cura")
+include(CPack)

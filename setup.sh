@@ -7,7 +7,7 @@ cd "$(dirname "$0")"
 packages=(
   build-essential cmake ninja-build ccache pkg-config
   libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev libglpk-dev
-  libzip-dev libpugixml-dev nlohmann-json3-dev libcli11-dev libfmt-dev libfast-float-dev
+  libpolyclipping-dev libzip-dev libpugixml-dev nlohmann-json3-dev libcli11-dev libfmt-dev libfast-float-dev
   libserialport-dev libusb-1.0-0-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   prusa-slicer cura-engine cura chromium

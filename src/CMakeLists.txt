@@ -101,7 +101,8 @@ rolypoly_library(rolypoly_print_model TOPICS print_model
   DEPENDS rolypoly_core
   PRIVATE_DEPENDS nlohmann_json::nlohmann_json)
 rolypoly_library(rolypoly_design TOPICS design
-  DEPENDS rolypoly_mass rolypoly_print_model)
+  DEPENDS rolypoly_mass rolypoly_print_model
+  PRIVATE_DEPENDS PkgConfig::POLYCLIPPING)
 rolypoly_library(rolypoly_analysis TOPICS analysis
   PRIVATE_HEADERS analysis/optimize_1d.h
   DEPENDS rolypoly_design

@@ -40,11 +40,12 @@ const char* to_string(UpAxis a) {
 
 Result<double> parse_units_mm(std::string_view t) {
   if (t == "mm") return 1.0;
+  if (t == "um" || t == "µm") return 0.001;
   if (t == "cm") return 10.0;
   if (t == "m") return 1000.0;
   if (t == "in" || t == "inch") return 25.4;
   return make_error(ErrorCode::kInvalidArgument,
-                    fmt::format("--units must be mm, cm, m or in, not \"{}\"", t));
+                    fmt::format("--units must be mm, cm, m, in or um, not \"{}\"", t));
 }
 
 Result<OrientedMesh> orient_and_scale(mesh::TriangleMesh m, const OrientOptions& o) {

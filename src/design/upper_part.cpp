@@ -117,12 +117,19 @@ Result<PreparedUpper> prepare_upper(const mesh::TriangleMesh& oriented,
   const mesh::BoundingBox box = mesh::bounding_box(oriented);
   const double model_height = box.size().z();
   out.cut_height_mm = options.cut_height_mm.value_or(default_cut_height_mm(model_height));
-  if (!(out.cut_height_mm > 0) || out.cut_height_mm >= 0.8 * model_height)
+  if (!(out.cut_height_mm > 0) || out.cut_height_mm >= 0.8 * model_height) {
+    if (!options.cut_height_mm)
+      return make_error(ErrorCode::kInvalidArgument,
+                        fmt::format("the model is only {:.2f} mm tall: too small to cut an "
+                                    "interface into (the default cut is {:.2f} mm above its "
+                                    "lowest point); check --units, or give --height",
+                                    model_height, out.cut_height_mm));
     return make_error(
         ErrorCode::kInvalidArgument,
         fmt::format("--cut-height {:.2f} mm must be above 0 and below 80 % of the model's "
                     "height ({:.2f} mm)",
                     out.cut_height_mm, model_height));
+  }
   const double z_cut = box.min.z() + out.cut_height_mm;
 
   // First cut: the footprint, its centroid (the axis) and radius.
@@ -163,8 +170,8 @@ Result<PreparedUpper> prepare_upper(const mesh::TriangleMesh& oriented,
     } else {
       out.notes.push_back(
           fmt::format("no alignment peg: the footprint has no spot {:.1f} mm from its edge for a "
-                      "{:.1f} mm socket; "
-                      "glue U centred on the base's top (or raise --cut-height)",
+                      "{:.1f} mm socket (a higher --cut-height may give one); the printed jig "
+                      "places U instead",
                       needed, 2 * peg.socket_radius_mm()));
     }
   }
