@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <limits>
 
 namespace rolypoly::slicer {
 
@@ -10,6 +11,35 @@ mesh::TriangleMesh transformed(const mesh::TriangleMesh& m, const RigidTransform
   mesh::TriangleMesh out = m;
   for (Vec3& p : out.vertices) p = t.apply(p);
   return out;
+}
+
+BuildVolumeFit build_volume_fit(const Vec3& u, const Vec3& b,
+                                const print_model::PrinterProfile& printer, double gap_mm) {
+  const double bx = printer.bed_x_mm, by = printer.bed_y_mm;
+  auto pair_scale = [&](double along_bed, double across_bed, double u_along, double b_along,
+                        double u_across, double b_across) {
+    return std::min((along_bed - gap_mm) / (u_along + b_along),
+                    across_bed / std::max(u_across, b_across));
+  };
+  const double sx = pair_scale(bx, by, u.x(), b.x(), u.y(), b.y());
+  const double sy = pair_scale(by, bx, u.y(), b.y(), u.x(), b.x());
+  BuildVolumeFit fit;
+  fit.along_y = sx < 1.0 && sy > sx;
+  const double s_bed = std::max(sx, sy);
+  const double tallest = std::max(u.z(), b.z());
+  const double s_height = printer.max_height_mm > 0 ? printer.max_height_mm / tallest
+                                                    : std::numeric_limits<double>::infinity();
+  fit.scale_to_fit = std::min(s_bed, s_height);
+  if (s_height <= s_bed)
+    fit.binding = fmt::format("the {} part is {:.1f} mm tall; the {} prints {:.0f} mm",
+                              u.z() >= b.z() ? "upper" : "base", tallest, printer.name,
+                              printer.max_height_mm);
+  else
+    fit.binding = fmt::format(
+        "side by side the parts need {:.1f} × {:.1f} mm of the {} × {} mm bed of the {}",
+        fit.along_y ? std::max(u.x(), b.x()) : u.x() + gap_mm + b.x(),
+        fit.along_y ? u.y() + gap_mm + b.y() : std::max(u.y(), b.y()), bx, by, printer.name);
+  return fit;
 }
 
 Placement place_on_bed(const mesh::TriangleMesh& upper_toy, const mesh::TriangleMesh& base_toy,
@@ -22,11 +52,20 @@ Placement place_on_bed(const mesh::TriangleMesh& upper_toy, const mesh::Triangle
   p.base.translation_mm = Vec3(0, 0, base_height_mm);
   const mesh::BoundingBox bu = mesh::bounding_box(transformed(upper_toy, p.upper));
   const mesh::BoundingBox bb = mesh::bounding_box(transformed(base_toy, p.base));
-  const double total = bu.size().x() + gap_mm + bb.size().x();
-  const double x0 = 0.5 * (printer.bed_x_mm - total), yc = 0.5 * printer.bed_y_mm;
-  p.upper.translation_mm += Vec3(x0 - bu.min.x(), yc - 0.5 * (bu.min.y() + bu.max.y()), -bu.min.z());
-  p.base.translation_mm += Vec3(x0 + bu.size().x() + gap_mm - bb.min.x(),
-                             yc - 0.5 * (bb.min.y() + bb.max.y()), -bb.min.z());
+  const bool along_y = build_volume_fit(bu.size(), bb.size(), printer, gap_mm).along_y;
+  const Vec3 centre(0.5 * printer.bed_x_mm, 0.5 * printer.bed_y_mm, 0.0);
+  // Along the chosen axis the pair is centred; across it, each part is.
+  const int k = along_y ? 1 : 0, across = along_y ? 0 : 1;
+  const double total = bu.size()[k] + gap_mm + bb.size()[k];
+  Vec3 tu = Vec3::Zero(), tb = Vec3::Zero();
+  tu[k] = centre[k] - 0.5 * total - bu.min[k];
+  tb[k] = centre[k] - 0.5 * total + bu.size()[k] + gap_mm - bb.min[k];
+  tu[across] = centre[across] - 0.5 * (bu.min[across] + bu.max[across]);
+  tb[across] = centre[across] - 0.5 * (bb.min[across] + bb.max[across]);
+  tu.z() = -bu.min.z();
+  tb.z() = -bb.min.z();
+  p.upper.translation_mm += tu;
+  p.base.translation_mm += tb;
   return p;
 }
 

@@ -20,13 +20,25 @@ mesh::TriangleMesh transformed(const mesh::TriangleMesh& m, const RigidTransform
 
 // Where the two parts go: U with its cut face (toy z = base height) on the bed, L turned
 // a half turn about x (flat top on the bed, dome up: no supports), side by side with a
-// gap, the pair centred on the bed.
+// gap along x (along y when only that fits the bed), the pair centred on the bed.
 struct Placement {
   RigidTransform upper, base;
 };
 Placement place_on_bed(const mesh::TriangleMesh& upper_toy, const mesh::TriangleMesh& base_toy,
                        double base_height_mm, const print_model::PrinterProfile& printer,
                        double gap_mm = 10.0);
+
+// How two parts of these sizes (x, y, z extents as they stand on the bed) fit a printer side
+// by side with a gap: the largest uniform scale of both that still fits (1 or more: they
+// fit), whether the pair goes along y, and which limit binds.
+struct BuildVolumeFit {
+  double scale_to_fit = 1.0;
+  bool along_y = false;
+  std::string binding;  // e.g. "the upper part is 394.0 mm tall; the printer prints 210 mm"
+  bool fits() const { return scale_to_fit >= 1.0 - 1e-9; }
+};
+BuildVolumeFit build_volume_fit(const Vec3& upper_size_mm, const Vec3& base_size_mm,
+                                const print_model::PrinterProfile& printer, double gap_mm = 10.0);
 
 // One density level of U, toy frame.
 struct RegionLevel {

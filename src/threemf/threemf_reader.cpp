@@ -132,12 +132,16 @@ class Package {
   std::string_view model_xml_;
 };
 
+// Triangle ranges [first, last] of an object's mesh that are not model parts.
+using TriangleRanges = std::vector<std::pair<std::uint64_t, std::uint64_t>>;
+
 class Reader {
  public:
   Reader(Package package, std::string_view name, const mesh::ReadLimits& limits)
       : package_(std::move(package)), name_(name), limits_(limits) {}
 
   Result<std::vector<BuildObject>> run();
+  const SkippedVolumes& skipped() const { return skipped_; }
 
  private:
   std::string where(const Part& part, pugi::xml_node node) const {
@@ -153,6 +157,7 @@ class Reader {
                 const Affine& transform, int depth, mesh::TriangleMesh& out);
   Status append_mesh(const Part& part, std::uint64_t object_id, pugi::xml_node mesh_node,
                      const Affine& transform, mesh::TriangleMesh& out);
+  bool is_skipped(const Part& part, std::uint64_t object_id, std::uint64_t triangle) const;
 
   Package package_;
   std::string name_;
@@ -162,6 +167,9 @@ class Reader {
   std::uint64_t vertices_ = 0;  // over all build items, against the limits
   std::uint64_t triangles_ = 0;
   std::uint64_t expansions_ = 0;
+  const Part* root_ = nullptr;
+  std::unordered_map<std::uint64_t, TriangleRanges> non_part_ranges_;  // of the root part
+  SkippedVolumes skipped_;
 };
 
 std::string lower(std::string_view text) {
@@ -175,6 +183,53 @@ std::string lower(std::string_view text) {
 std::string_view local_name(std::string_view qualified) {
   const std::size_t colon = qualified.find(':');
   return colon == std::string_view::npos ? qualified : qualified.substr(colon + 1);
+}
+
+// PrusaSlicer's Metadata/Slic3r_PE_model.config: per object, the volumes (triangle ranges)
+// whose volume_type is not ModelPart (ParameterModifier, NegativeVolume, SupportBlocker,
+// SupportEnforcer), or, from older versions, that have modifier = 1.
+std::unordered_map<std::uint64_t, TriangleRanges> prusa_non_part_volumes(std::string_view xml,
+                                                                         SkippedVolumes& skipped) {
+  std::unordered_map<std::uint64_t, TriangleRanges> out;
+  pugi::xml_document doc;
+  if (!doc.load_buffer(xml.data(), xml.size())) return out;
+  for (pugi::xml_node object : doc.child("config").children("object")) {
+    std::uint64_t id = 0;
+    if (!parse_uint(trim(object.attribute("id").value()), id)) continue;
+    for (pugi::xml_node volume : object.children("volume")) {
+      std::string kind;
+      for (pugi::xml_node m : volume.children("metadata")) {
+        const std::string_view key = m.attribute("key").value();
+        if (key == "volume_type" && std::string_view(m.attribute("value").value()) != "ModelPart")
+          kind = m.attribute("value").value();
+        if (key == "modifier" && std::string_view(m.attribute("value").value()) == "1" &&
+            kind.empty())
+          kind = "modifier";
+      }
+      std::uint64_t first = 0, last = 0;
+      if (kind.empty() || !parse_uint(trim(volume.attribute("firstid").value()), first) ||
+          !parse_uint(trim(volume.attribute("lastid").value()), last) || last < first)
+        continue;
+      out[id].emplace_back(first, last);
+      skipped.add(kind);
+    }
+  }
+  return out;
+}
+
+// Cura's 3MF marks a modifier mesh by per-object settings (cura:infill_mesh and the like).
+std::string cura_mesh_kind(pugi::xml_node object) {
+  for (pugi::xml_node group = object.first_child(); group; group = group.next_sibling()) {
+    if (local_name(group.name()) != "metadatagroup") continue;
+    for (pugi::xml_node m = group.first_child(); m; m = m.next_sibling()) {
+      const std::string_view name = m.attribute("name").value();
+      if (name != "cura:infill_mesh" && name != "cura:cutting_mesh" &&
+          name != "cura:anti_overhang_mesh" && name != "cura:support_mesh")
+        continue;
+      if (lower(trim(m.child_value())) == "true") return std::string(name);
+    }
+  }
+  return {};
 }
 
 Result<std::string> Reader::find_root_part() {
@@ -388,11 +443,21 @@ Status Reader::append_mesh(const Part& part, std::uint64_t object_id, pugi::xml_
                                   "raise the limit",
                                   limits_.max_triangles));
     }
+    if (is_skipped(part, object_id, number)) continue;
     ++triangles_;
     if (mirrored) std::swap(tri[1], tri[2]);
     out.triangles.push_back(tri);
   }
   return ok_status();
+}
+
+bool Reader::is_skipped(const Part& part, std::uint64_t object_id, std::uint64_t triangle) const {
+  if (&part != root_) return false;
+  const auto found = non_part_ranges_.find(object_id);
+  if (found == non_part_ranges_.end()) return false;
+  for (const auto& [first, last] : found->second)
+    if (triangle >= first && triangle <= last) return true;
+  return false;
 }
 
 Status Reader::expand(Part& part, std::uint64_t object_id, pugi::xml_node referrer,
@@ -464,6 +529,11 @@ Result<std::vector<BuildObject>> Reader::run() {
   Result<Part*> loaded = load_part(*root_path, nullptr, {});
   if (!loaded) return loaded.error();
   Part& root = **loaded;
+  root_ = &root;
+  if (const auto config = package_.find("Metadata/Slic3r_PE_model.config")) {
+    Result<std::string> xml = package_.read(*config);
+    if (xml) non_part_ranges_ = prusa_non_part_volumes(*xml, skipped_);
+  }
   const Names& names = *root.names;
   const pugi::xml_node build = root.model.child(names.build.c_str());
   if (!build) {
@@ -491,6 +561,12 @@ Result<std::vector<BuildObject>> Reader::run() {
         part = *other;
       }
     }
+    if (const auto found = part->objects.find(id); found != part->objects.end()) {
+      if (const std::string kind = cura_mesh_kind(found->second); !kind.empty()) {
+        skipped_.add(kind);
+        continue;
+      }
+    }
     BuildObject object;
     if (Status s = expand(*part, id, item, to_mm.then_inner(transform), 0, object.mesh); !s) {
       return s.error();
@@ -513,9 +589,8 @@ Result<std::vector<BuildObject>> Reader::run() {
 
 }  // namespace
 
-Result<std::vector<BuildObject>> read_3mf_objects(std::string_view bytes,
-                                                  std::string_view name_for_errors,
-                                                  const mesh::ReadLimits& limits) {
+Result<ModelParts> read_3mf_parts(std::string_view bytes, std::string_view name_for_errors,
+                                  const mesh::ReadLimits& limits) {
   if (bytes.size() > limits.max_file_bytes) {
     return make_error(ErrorCode::kLimit,
                       fmt::format("the file has {} bytes, more than the limit of {} bytes",
@@ -529,7 +604,17 @@ Result<std::vector<BuildObject>> read_3mf_objects(std::string_view bytes,
   Result<ZipReader> zip = ZipReader::open(bytes, name_for_errors);
   if (!zip) return zip.error();
   Reader reader(Package(std::move(*zip)), name_for_errors, mesh::detail::effective_limits(limits));
-  return reader.run();
+  Result<std::vector<BuildObject>> objects = reader.run();
+  if (!objects) return objects.error();
+  return ModelParts{std::move(*objects), reader.skipped()};
+}
+
+Result<std::vector<BuildObject>> read_3mf_objects(std::string_view bytes,
+                                                  std::string_view name_for_errors,
+                                                  const mesh::ReadLimits& limits) {
+  Result<ModelParts> parts = read_3mf_parts(bytes, name_for_errors, limits);
+  if (!parts) return parts.error();
+  return std::move(parts->objects);
 }
 
 Result<std::vector<BuildObject>> read_3mf_model_xml(std::string_view xml,
@@ -560,6 +645,15 @@ Result<mesh::TriangleMesh> read_3mf_from_memory(std::string_view bytes,
     }
   }
   return merged;
+}
+
+Result<SkippedVolumes> skipped_volumes_of_3mf(const std::filesystem::path& path,
+                                              const mesh::ReadLimits& limits) {
+  Result<std::string> bytes = mesh::read_file_bytes(path, limits.max_file_bytes);
+  if (!bytes) return bytes.error();
+  Result<ModelParts> parts = read_3mf_parts(*bytes, path.string(), limits);
+  if (!parts) return parts.error();
+  return parts->skipped;
 }
 
 Result<mesh::TriangleMesh> read_3mf(const std::filesystem::path& path,

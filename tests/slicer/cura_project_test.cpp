@@ -95,11 +95,15 @@ TEST(CuraProject, AnchorStandsOutsideThePartOnTheBed) {
   EXPECT_NEAR(volume, 6 * 6 * 4 + 0.125 / 6, 1e-9);
 }
 
+// Read back as a model, the project is its two parts; its infill mesh is named as left out.
 TEST(CuraProject, OurReaderReadsItBack) {
   const std::string bytes = *cura_project_bytes(test_fixture::cube_plate());
-  auto read = threemf::read_3mf_objects(bytes, "toy.cura.3mf");
+  auto read = threemf::read_3mf_parts(bytes, "toy.cura.3mf");
   ASSERT_TRUE(read.ok()) << read.error().describe();
-  EXPECT_EQ(read->size(), 3u);
+  EXPECT_EQ(read->objects.size(), 2u);
+  EXPECT_EQ(read->skipped.count, 1u);
+  ASSERT_EQ(read->skipped.kinds.size(), 1u);
+  EXPECT_EQ(read->skipped.kinds[0].first, "cura:infill_mesh");
 }
 
 TEST(CuraProject, PatternCuraLacksIsUnsupported) {
