@@ -111,7 +111,7 @@ rolypoly_library(rolypoly_analysis TOPICS analysis
 # --- record: design.json -------------------------------------------------------------------
 rolypoly_library(rolypoly_record TOPICS record
   PRIVATE_HEADERS record/json_node.h
-  DEPENDS rolypoly_design nlohmann_json::nlohmann_json)
+  DEPENDS rolypoly_analysis nlohmann_json::nlohmann_json)
 
 # --- print: G-code, slicers, verification, post-processing -----------------------------------
 rolypoly_library(rolypoly_gcode TOPICS gcode

@@ -239,8 +239,14 @@ json pocket_json(const std::optional<design::WeightPocket>& pocket, const design
 
 json result_json(const ResultRecord& r, std::size_t levels) {
   const design::ToyCheck& c = r.check;
+  const std::optional<VerdictRecord>& v = r.verdict;
   return {{"verdict", design::to_string(c.balance)},
-          {"rights_itself", c.rights_itself()},
+          {"rights_itself", v ? v->rights_itself : c.rights_itself()},
+          {"balance_rights_itself", c.rights_itself()},
+          {"headline", v ? json(v->headline) : json(nullptr)},
+          {"success_share", v ? json(v->success_share) : json(nullptr)},
+          {"min_success", v ? json(v->min_success) : json(nullptr)},
+          {"printable_files", r.printable_files},
           {"mass", mass_json(c.whole)},
           {"righting_height_mm", c.righting_height_mm},
           {"margin_mm", c.margin_mm},
@@ -528,6 +534,15 @@ ResultRecord read_result(const Node& n, const Node& upper, const Node& base) {
   r.base_to_upper_mass_ratio = n["base_to_upper_mass_ratio"].number();
   r.certified_gap = n["certified_gap"].number();
   r.rounds = n["rounds"].int32(0, 1000000);
+  if (n.has_value("headline")) {
+    VerdictRecord v;
+    v.rights_itself = n["rights_itself"].boolean();
+    v.headline = n["headline"].text();
+    v.success_share = n["success_share"].number(0, 1);
+    v.min_success = n["min_success"].number(0, 1);
+    r.verdict = v;
+  }
+  if (n.has("printable_files")) r.printable_files = n["printable_files"].boolean();
   return r;
 }
 
@@ -610,6 +625,18 @@ DesignRecord read_record(const Node& d) {
   r.result = read_result(d["result"], d["upper"], d["base"]);
   const Node notes = d["notes"];
   for (std::size_t i = 0; i < notes.size(); ++i) r.notes.push_back(notes.item(i).text());
+  if (d.has_value("alignment")) {
+    const Node a = d["alignment"];
+    r.alignment.kind = a["kind"].text();
+    if (r.alignment.kind != "peg" && r.alignment.kind != "jig" && r.alignment.kind != "none")
+      a["kind"].fail("is \"" + r.alignment.kind + "\", not peg, jig or none");
+    if (a.has_value("play_mm")) r.alignment.play_mm = a["play_mm"].number(0, kHuge);
+    if (a.has_value("file")) r.alignment.file = a["file"].text();
+  }
+  if (d.has_value("files")) {
+    const Node files = d["files"];
+    for (std::size_t i = 0; i < files.size(); ++i) r.files.push_back(files.item(i).text());
+  }
   if (d.has_value("plate")) r.plate = read_plate(d["plate"]);
   return r;
 }
@@ -647,6 +674,11 @@ json to_json(const DesignRecord& r) {
         {"index", "i + nx * (j + ny * k)"}}},
       {"result", result_json(r.result, r.regions.size())},
       {"notes", r.notes},
+      {"alignment",
+       {{"kind", r.alignment.kind},
+        {"play_mm", r.alignment.play_mm ? json(*r.alignment.play_mm) : json(nullptr)},
+        {"file", text_or_null(r.alignment.file)}}},
+      {"files", r.files},
   };
   json regions = json::array();
   for (const RegionRecord& level : r.regions)

@@ -97,6 +97,15 @@ struct RegionRecord {
   std::string file;                // the region's mesh, relative to the folder
 };
 
+// The analysis's verdict (analysis/verdict.h): the one answer the summary, the report and the
+// exit code give.
+struct VerdictRecord {
+  bool rights_itself = false;
+  std::string headline;        // "Rights itself", "Rights itself in only 18.3 % of printed toys"
+  double success_share = 0.0;  // of the simulated prints, 0..1
+  double min_success = 0.95;
+};
+
 struct ResultRecord {
   // Mass properties of the whole toy, of U and of L (L with the weight in its pocket, if
   // any), and every balance figure; design.json has U's and L's under "upper" and "base".
@@ -105,6 +114,15 @@ struct ResultRecord {
   double objective_mass_term = 0.0;       // eq. 23's first term: L's volume over U's, at U's density
   double base_to_upper_mass_ratio = 0.0;  // m_L / m_U, each at its own density
   int rounds = 0;
+  std::optional<VerdictRecord> verdict;  // absent when the design was not analysed
+  bool printable_files = true;           // false: a failed design, only design.json and report
+};
+
+// How U's place on L is set at assembly: L's peg in U's socket, the printed jig, or nothing.
+struct AlignmentRecord {
+  std::string kind = "none";     // "peg", "jig" or "none"
+  std::optional<double> play_mm;  // the sideways play it leaves
+  std::string file;               // jig.stl; empty for a peg or none
 };
 
 struct PlateModifierRecord {
@@ -141,6 +159,10 @@ struct DesignRecord {
   std::vector<RegionRecord> regions;
   ResultRecord result;
   std::vector<std::string> notes;
+  AlignmentRecord alignment;
+  // Every file of the folder that is this design's, relative to it (a later design removes
+  // them); empty in records of `design --json`.
+  std::vector<std::string> files;
   std::optional<PlateRecord> plate;  // absent in `design --json` (no folder was written)
 };
 

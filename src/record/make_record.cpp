@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "design/gluing_jig.h"
 #include "mesh/triangle_mesh.h"
 
 namespace rolypoly::record {
@@ -9,6 +10,31 @@ namespace rolypoly::record {
 std::string DesignFiles::region_stl(const design::InfillLevel& level) const {
   return fmt::format("{}/infill_{:05.1f}pct.stl", region_folder, level.nominal_percent);
 }
+
+std::vector<std::string> DesignFiles::all(const design::Design& d) const {
+  std::vector<std::string> names;
+  if (printable) {
+    names = {upper_stl, base_stl, plate_3mf, cura_3mf, region_folder + "/regions.json"};
+    for (const design::InfillLevel& level : d.levels) names.push_back(region_stl(level));
+  }
+  names.push_back(design_json);
+  names.insert(names.end(), extra.begin(), extra.end());
+  return names;
+}
+
+namespace {
+
+// The peg when L has one, else the printed jig when it was written (design/gluing_jig.h),
+// else nothing (the jig could not be made).
+AlignmentRecord alignment(const design::Design& d, const DesignFiles& files) {
+  if (d.upper.peg.present) return {"peg", d.upper.peg.clearance_mm, ""};
+  for (const std::string& f : files.extra)
+    // The jig's two clearances add up: at L's rim and around U's foot.
+    if (f == "jig.stl") return {"jig", 2 * design::JigOptions{}.clearance_mm, f};
+  return {};
+}
+
+}  // namespace
 
 DesignRecord make_design_record(const design::Design& d, const DesignInputs& in,
                                 const mesh::ValidationReport& v, const DesignFiles& files) {
@@ -86,7 +112,13 @@ DesignRecord make_design_record(const design::Design& d, const DesignInputs& in,
   r.result.objective_mass_term = d.base_fit.mass_ratio;
   r.result.base_to_upper_mass_ratio = d.base_fit.real_mass_ratio;
   r.result.rounds = d.rounds;
+  if (in.verdict)
+    r.result.verdict = VerdictRecord{in.verdict->ok(), in.verdict->headline,
+                                     in.verdict->success_share, in.verdict->min_success};
+  r.result.printable_files = files.printable;
   r.notes = d.notes;
+  r.alignment = alignment(d, files);
+  r.files = files.all(d);
   return r;
 }
 

@@ -4,7 +4,9 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "analysis/verdict.h"
 #include "design/design_toy.h"
 #include "design/orientation.h"
 #include "design/upper_part.h"
@@ -23,6 +25,8 @@ struct DesignInputs {
   design::UpperPartOptions upper;
   design::DesignSettings settings;
   std::optional<design::BaseMaterialChoice> base_material_choice;  // --base-material auto
+  // The verdict of the analysis (analysis/verdict.h) when it was made before writing.
+  std::optional<analysis::Verdict> verdict;
 };
 
 // File names inside the output folder.
@@ -34,6 +38,14 @@ struct DesignFiles {
   std::string design_json = "design.json";
   std::string region_folder = "regions";
   std::string region_stl(const design::InfillLevel& level) const;
+  // Other files rolypoly writes into the folder with this design (the report, the jig, the
+  // slicer loop's G-code): listed in design.json's "files" too, so a later design removes them.
+  std::vector<std::string> extra;
+  // false for a design that fails: only design.json (and the report) are written, no file
+  // that could be printed.
+  bool printable = true;
+  // Every file of the folder that is this design's, relative to the folder.
+  std::vector<std::string> all(const design::Design& design) const;
 };
 
 // Everything but the plate, which the slicer layer adds when it writes the projects.

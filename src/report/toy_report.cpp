@@ -10,6 +10,7 @@
 
 #include "assets/view3d_js.h"
 #include "core/atomic_file.h"
+#include "mesh/plane_cut.h"
 
 namespace rolypoly::report {
 namespace {
@@ -70,7 +71,10 @@ std::string line_plot(const std::string& title, const std::string& xlabel,
                       const std::vector<Marker>& markers = {},
                       std::optional<std::pair<double, double>> xr = {},
                       std::optional<std::pair<double, double>> yr = {}) {
-  const double W = 640, H = 360, l = 64, r = 16, t = 34, b = 48;
+  // The legend has its own column right of the plot: it never covers a curve.
+  bool legend = false;
+  for (const Series& s : series) legend = legend || !s.name.empty();
+  const double W = legend ? 820 : 640, H = 360, l = 72, r = legend ? 196 : 16, t = 34, b = 48;
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
   for (const Series& s : series)
     for (std::size_t i = 0; i < s.x.size(); ++i) {
@@ -108,7 +112,7 @@ std::string line_plot(const std::string& title, const std::string& xlabel,
   o += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n", (l + W - r) / 2,
                    H - 10, esc(xlabel));
   o += fmt::format(
-      "<text transform=\"translate(16,{}) rotate(-90)\" text-anchor=\"middle\">{}</text>\n",
+      "<text transform=\"translate(18,{}) rotate(-90)\" text-anchor=\"middle\">{}</text>\n",
       (t + H - b) / 2, esc(ylabel));
   o += fmt::format(
       "<clipPath id=\"c\"><rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\"/></clipPath>\n", l, t,
@@ -126,7 +130,7 @@ std::string line_plot(const std::string& title, const std::string& xlabel,
       o += fmt::format(
           "<line x1=\"{}\" x2=\"{}\" y1=\"{}\" y2=\"{}\" stroke=\"{}\" stroke-width=\"2\"/>"
           "<text x=\"{}\" y=\"{}\">{}</text>\n",
-          W - r - 200, W - r - 180, ly - 4, ly - 4, s.colour, W - r - 175, ly, esc(s.name));
+          W - r + 12, W - r + 32, ly - 4, ly - 4, s.colour, W - r + 37, ly, esc(s.name));
       ly += 16;
     }
   }
@@ -177,7 +181,7 @@ std::string tilt_svg(const ToyAnalysis& a) {
       {w.leaves_base_deg, at(w.leaves_base_deg), "#ff7f0e",
        fmt::format("{} touches at {:.1f}°", analysis::to_string(w.leaves_to), w.leaves_base_deg)});
   return line_plot("Centre-of-mass height over tilt (support function of the hull)", "tilt (°)",
-                   "centre of mass above the floor (mm)", series, markers, std::pair(0.0, 180.0));
+                   "centre of mass height (mm)", series, markers, std::pair(0.0, 180.0));
 }
 
 std::string polar_svg(const ToyAnalysis& a) {
@@ -191,11 +195,17 @@ std::string polar_svg(const ToyAnalysis& a) {
       "(radius = tilt, 0–180°)</text>\n",
       W);
   for (int d = 30; d <= 180; d += 30)
+    o += fmt::format("<circle cx=\"{}\" cy=\"{}\" r=\"{:.1f}\" fill=\"none\" stroke=\"#ddd\"/>\n",
+                     cx, cy, R * d / 180.0);
+  // Ring labels on their ring, on a ray between the azimuth lines, over a white halo that
+  // keeps the ring and the curves from running through them.
+  for (int d = 30; d <= 180; d += 30) {
+    const double rr = R * d / 180.0, az = 292.5 * M_PI / 180;
     o += fmt::format(
-        "<circle cx=\"{}\" cy=\"{}\" r=\"{:.1f}\" fill=\"none\" stroke=\"#ddd\"/><text "
-        "x=\"{:.1f}\" y=\"{}\" "
-        "fill=\"#888\">{}°</text>\n",
-        cx, cy, R * d / 180.0, cx + R * d / 180.0 + 2, cy - 2, d);
+        "<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\" fill=\"#777\" font-size=\"10\" "
+        "stroke=\"white\" stroke-width=\"3\" paint-order=\"stroke\">{}°</text>\n",
+        cx + rr * std::cos(az), cy - rr * std::sin(az) + 3, d);
+  }
   for (int az = 0; az < 360; az += 45)
     o +=
         fmt::format("<line x1=\"{}\" y1=\"{}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#eee\"/>\n", cx,
@@ -266,9 +276,13 @@ std::string tolerance_svg(const ToyAnalysis& a) {
         "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"{}\"/>\n", x,
         H - b - h, bw - 1, h, i == bins ? "#d62728" : "#1f77b4");
   }
-  for (int i = 0; i <= 5; ++i)
-    o += fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n",
-                     l + i * bins / 5.0 * bw, H - b + 16, nice(hi * i / 5));
+  // Ticks at round leans, in degrees.
+  const double step = tick_step(hi);
+  for (double v = 0; v <= hi + 1e-9 * step; v += step)
+    o += fmt::format(
+        "<line x1=\"{0:.1f}\" x2=\"{0:.1f}\" y1=\"{1}\" y2=\"{2}\" stroke=\"#444\"/>"
+        "<text x=\"{0:.1f}\" y=\"{3}\" text-anchor=\"middle\">{4}°</text>\n",
+        l + v / hi * bins * bw, H - b, H - b + 4, H - b + 16, nice(v));
   o += fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">falls</text>\n",
                    l + (bins + 1.5) * bw, H - b + 16);
   o += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">rest lean (°)</text>\n",
@@ -456,6 +470,90 @@ std::string view_json(const design::Design& d) {
 
 // ---- the page -------------------------------------------------------------------------
 
+// Assembly seen from above (README "Designing a toy"): L's flat top and rim, U's foot at its
+// place on it (shifted when the design moved U), the axis, and the peg or the jig's skirt.
+std::string assembly_svg(const design::Design& d, bool jig) {
+  const double r = d.base.radius_mm, h = d.base.height_mm();
+  const double extent = 1.15 * std::max(r, d.upper.footprint_radius_mm + d.shift_mm.norm());
+  const double size = 300, s = size / (2 * extent);
+  auto X = [&](double x) { return size / 2 + x * s; };
+  auto Y = [&](double y) { return size / 2 - y * s; };
+  std::string svg = fmt::format(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} "
+      "{1}\" font-family=\"sans-serif\" font-size=\"11\">\n",
+      size, size + 34);
+  if (jig)
+    svg += fmt::format(
+        "<circle cx=\"{}\" cy=\"{}\" r=\"{:.1f}\" fill=\"none\" stroke=\"#c80\" "
+        "stroke-width=\"3\" stroke-dasharray=\"6 3\"/>\n",
+        X(0), Y(0), (r + 1.7) * s);
+  svg +=
+      fmt::format("<circle cx=\"{}\" cy=\"{}\" r=\"{:.1f}\" fill=\"#e8e8f4\" stroke=\"#446\"/>\n",
+                  X(0), Y(0), r * s);
+  Result<std::vector<std::vector<Vec2>>> foot = mesh::plane_section(d.upper_toy, h + 0.05);
+  if (foot) {
+    std::string path;
+    for (const auto& loop : *foot) {
+      for (std::size_t i = 0; i < loop.size(); ++i)
+        path += fmt::format("{}{:.1f},{:.1f}", i == 0 ? "M" : "L", X(loop[i].x()), Y(loop[i].y()));
+      path += "Z";
+    }
+    svg += "<path d=\"" + path +
+           "\" fill=\"#f0a050\" fill-opacity=\"0.8\" stroke=\"#a50\" fill-rule=\"evenodd\"/>\n";
+  }
+  if (d.upper.peg.present) {
+    const Vec2 c = d.upper.peg.center_mm + d.shift_mm;
+    svg += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"{:.1f}\" fill=\"#446\"/>\n",
+                       X(c.x()), Y(c.y()), d.upper.peg.radius_mm * s);
+  }
+  const Vec2 u = d.shift_mm;
+  svg += fmt::format(
+      "<path d=\"M{0:.1f},{1:.1f}h12M{0:.1f},{1:.1f}h-12M{0:.1f},{1:.1f}v12M{0:.1f},{1:.1f}v-12\" "
+      "stroke=\"#080\" stroke-width=\"1.5\"/>\n",
+      X(0), Y(0));
+  svg += fmt::format(
+      "<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3\" fill=\"none\" stroke=\"#b00\" "
+      "stroke-width=\"1.5\"/>\n",
+      X(u.x()), Y(u.y()));
+  svg += fmt::format(
+      "<text x=\"4\" y=\"{:.0f}\" font-size=\"10\">top view · green: L's axis · orange: U's "
+      "foot{}</text>\n<text x=\"4\" y=\"{:.0f}\" font-size=\"10\">red: U's footprint centre, "
+      "{:.2f} mm from L's ({:+.2f}, {:+.2f}) mm</text>\n",
+      size + 14, jig ? " · dashed: the jig's skirt" : "", size + 28, u.norm(), u.x(), u.y());
+  return svg + "</svg>\n";
+}
+
+// The steps a maker follows, in order.
+std::string assembly_steps(const design::Design& d, bool jig) {
+  std::string steps =
+      "<ol>\n<li>Print <code>upper.stl</code> standing on its flat cut face and "
+      "<code>base.stl</code> on its flat top, dome up (no supports)";
+  if (jig) steps += ", and <code>jig.stl</code> as it lies (plate down, skirt up)";
+  steps += ".</li>\n";
+  if (d.pocket)
+    steps += "<li>When L's print pauses, drop the weight into its cavity and resume.</li>\n";
+  steps += "<li>Stand L dome down in a cup or a roll of tape, its flat top level.</li>\n";
+  if (d.upper.peg.present) {
+    steps += fmt::format(
+        "<li>Glue U's flat bottom onto L's flat top with L's {:.1f} mm peg in U's socket: the "
+        "peg sets the place.</li>\n",
+        2 * d.upper.peg.radius_mm);
+  } else if (jig) {
+    steps +=
+        "<li>Lay the jig on L's flat top, its skirt over L's rim. Put glue on U's flat bottom and "
+        "set U's foot into the jig's cut-out (the cut-out has U's shape: one way round fits). "
+        "Press down until U's bottom meets L's top.</li>\n<li>When the glue holds, lift the jig "
+        "off.</li>\n";
+  } else {
+    steps += fmt::format(
+        "<li>Glue U's flat bottom onto L's flat top with U's footprint centre {:.2f} mm from L's "
+        "centre, as drawn.</li>\n",
+        d.shift_mm.norm());
+  }
+  steps += "<li>Let the glue set before the first push.</li>\n</ol>\n";
+  return steps;
+}
+
 struct Row {
   std::string what, value;
 };
@@ -521,13 +619,11 @@ std::string materials_html(const design::Design& d, const ReportMaterials& m) {
 }  // namespace
 
 ToyReport toy_report(const design::Design& d, const ToyAnalysis& a, const std::string& title,
-                     const ReportMaterials& materials) {
+                     const ReportOptions& options) {
   ToyReport rep;
-  rep.svgs = {{"tilt.svg", tilt_svg(a)},
-              {"tilt_polar.svg", polar_svg(a)},
-              {"rocking.svg", rocking_svg(a)},
-              {"section.svg", section_svg(d)},
-              {"tolerance.svg", tolerance_svg(a)}};
+  rep.svgs = {{"tilt.svg", tilt_svg(a)},           {"tilt_polar.svg", polar_svg(a)},
+              {"rocking.svg", rocking_svg(a)},     {"section.svg", section_svg(d)},
+              {"tolerance.svg", tolerance_svg(a)}, {"assembly.svg", assembly_svg(d, options.jig)}};
   const design::ToyCheck& c = d.check;
   const analysis::TiltAnalysis& t = a.tilt;
   const analysis::Rocking& r = a.rocking;
@@ -605,6 +701,7 @@ ToyReport toy_report(const design::Design& d, const ToyAnalysis& a, const std::s
            : fmt::format("{:.2f} s", r.settle_time_s)},
       {"final tilt", fmt::format("{:.2f}°{}", r.final_tilt_deg, r.fell_over ? " (fell over)" : "")},
   };
+  const analysis::Verdict verdict = options.verdict.value_or(analysis::toy_verdict(c, a, 0.95));
   std::vector<Row> tolr = {
       {"samples (seed)", fmt::format("{} ({})", tol.samples, tol.seed)},
       {"probability that it rights itself", fmt::format("{:.1f} %", 100 * tol.all.probability)},
@@ -615,7 +712,9 @@ ToyReport toy_report(const design::Design& d, const ToyAnalysis& a, const std::s
        fmt::format("{:.1f} %, {:.1f} %, {:.1f} %, {:.1f} %", 100 * tol.infill_only.probability,
                    100 * tol.density_only.probability, 100 * tol.glue_only.probability,
                    100 * tol.base_only.probability)},
-      {"verdict", tol.flagged ? "FLAGGED: " + tol.advice : std::string("at least 95 %")},
+      {"verdict", verdict.success_share < verdict.min_success
+                      ? "FLAGGED: " + tol.advice
+                      : fmt::format("at least {:.0f} %", 100 * verdict.min_success)},
   };
 
   std::string warnings;
@@ -634,14 +733,12 @@ ToyReport toy_report(const design::Design& d, const ToyAnalysis& a, const std::s
       ".verdict{font-size:1.2em;font-weight:bold}.ok{color:#080}.bad{color:#b00}li.note{color:#555}"
       "canvas{border:1px solid "
       "#ccc;cursor:grab}svg{max-width:100%;height:auto}\n</style></head>\n<body>\n";
-  const bool good = c.rights_itself() && t.upright && !tol.flagged;
   h += "<h1>rolypoly: " + esc(title) + "</h1>\n";
-  h += fmt::format(
-      "<p class=\"verdict {}\">{}</p>\n", good ? "ok" : "bad",
-      esc(c.rights_itself()
-              ? (t.upright ? "Rights itself" : "Rights itself only in theory: rests tilted")
-              : std::string("Does not right itself (") + design::to_string(c.balance) + ")"));
+  h += fmt::format("<p class=\"verdict {}\">{}</p>\n", verdict.ok() ? "ok" : "bad",
+                   esc(verdict.headline));
   if (!warnings.empty()) h += "<ul>\n" + warnings + "</ul>\n";
+  h += "<h2>Assembly</h2>\n<div class=\"grid\"><div>" + assembly_steps(d, options.jig) +
+       "</div><div>" + rep.svgs.back().second + "</div></div>\n";
   h += "<div class=\"grid\"><div><h2>The toy, coloured by infill density</h2>\n"
        "<canvas id=\"view3d\" width=\"560\" height=\"560\"></canvas>\n"
        "<p><small id=\"view3d-status\">3D view not drawn (JavaScript off?)</small> · drag to turn "
@@ -657,7 +754,7 @@ ToyReport toy_report(const design::Design& d, const ToyAnalysis& a, const std::s
       "text-anchor=\"end\">solid</text></svg>\n");
   h += "</div><div><h2>Toy</h2>\n" + table(toy) + "<h2>Cross-section</h2>\n" + rep.svgs[3].second +
        "</div></div>\n";
-  h += materials_html(d, materials);
+  h += materials_html(d, options.materials);
   h += "<h2>Tilt in every direction</h2>\n<div class=\"grid\"><div>" + rep.svgs[0].second +
        "</div><div>" + rep.svgs[1].second + "</div></div>\n" + table(tilt);
   h += "<h2>Flat spots</h2>\n" + table(flat);
@@ -676,12 +773,12 @@ ToyReport toy_report(const design::Design& d, const ToyAnalysis& a, const std::s
 }
 
 Status write_toy_report(const design::Design& d, const ToyAnalysis& a, const std::string& title,
-                        const std::filesystem::path& folder, const ReportMaterials& materials) {
+                        const std::filesystem::path& folder, const ReportOptions& options) {
   std::error_code ec;
   std::filesystem::create_directories(folder, ec);
   if (ec)
     return make_error(ErrorCode::kIo, "cannot create the folder: " + ec.message(), folder.string());
-  const ToyReport rep = toy_report(d, a, title, materials);
+  const ToyReport rep = toy_report(d, a, title, options);
   for (const auto& [name, svg] : rep.svgs)
     if (Status s = write_file_atomically(folder / name, svg); !s) return s;
   return write_file_atomically(folder / "report.html", rep.html);

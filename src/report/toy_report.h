@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "analysis/toy_analysis.h"
+#include "analysis/verdict.h"
 #include "core/result.h"
 #include "design/base_material_choice.h"
 #include "design/design_toy.h"
@@ -28,14 +29,22 @@ struct ReportMaterials {
   std::optional<design::BaseMaterialChoice> choice;
 };
 
+struct ReportOptions {
+  // The toy's verdict, as the summary and the exit code give it; by default the verdict
+  // with 95 % of simulated prints required.
+  std::optional<analysis::Verdict> verdict;
+  bool jig = false;  // the folder has jig.stl (design/gluing_jig.h) for the assembly
+  ReportMaterials materials;
+};
+
 // `title`: what the page is about (the mesh file's name).
 ToyReport toy_report(const design::Design& design, const analysis::ToyAnalysis& analysis,
-                     const std::string& title, const ReportMaterials& materials = {});
+                     const std::string& title, const ReportOptions& options = {});
 
 // Writes report.html and the SVG plots into `folder` (created if missing), each file
 // complete or not at all.
 Status write_toy_report(const design::Design& design, const analysis::ToyAnalysis& analysis,
                         const std::string& title, const std::filesystem::path& folder,
-                        const ReportMaterials& materials = {});
+                        const ReportOptions& options = {});
 
 }  // namespace rolypoly::report

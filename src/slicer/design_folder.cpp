@@ -88,13 +88,16 @@ std::vector<std::pair<std::string, mesh::TriangleMesh>> print_plate(
 }
 
 Status write_design_folder(const design::Design& d, const record::DesignInputs& in,
-                           const mesh::ValidationReport& v, const std::filesystem::path& folder) {
-  const record::DesignFiles files;
+                           const mesh::ValidationReport& v, const std::filesystem::path& folder,
+                           const record::DesignFiles& files) {
   std::error_code ec;
-  std::filesystem::create_directories(folder / files.region_folder, ec);
+  std::filesystem::create_directories(files.printable ? folder / files.region_folder : folder, ec);
   if (ec)
     return make_error(ErrorCode::kIo, "cannot create the output folder: " + ec.message(),
                       folder.string());
+  if (!files.printable)
+    return record::write_design_record(record::make_design_record(d, in, v, files),
+                                       folder / files.design_json);
   if (Status s = mesh::write_stl(d.upper_toy, folder / files.upper_stl,
                                  "rolypoly upper part U, toy frame, mm");
       !s)

@@ -37,10 +37,11 @@ std::vector<std::pair<std::string, mesh::TriangleMesh>> print_plate(
     const design::Design& design, const print_model::PrinterProfile& printer);
 
 // Writes every file of the design folder into `folder` (created if missing), each file
-// complete or not at all (core/atomic_file.h).
+// complete or not at all (core/atomic_file.h); when !files.printable only design.json.
 Status write_design_folder(const design::Design& design, const record::DesignInputs& inputs,
                            const mesh::ValidationReport& validation,
-                           const std::filesystem::path& folder);
+                           const std::filesystem::path& folder,
+                           const record::DesignFiles& files = {});
 
 // Errors: kIo/kParse for a missing or malformed design.json or mesh, with the file named.
 Result<Plate> read_design_plate(const std::filesystem::path& folder);

@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <regex>
+#include <vector>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -44,7 +48,37 @@ std::string read(const fs::path& p) {
 
 TEST(ToyReport, PageIsSelfContainedWithEveryPlotAndUnits) {
   const ToyReport r = toy_report(cylinder_design(), cylinder_analysis(), "cylinder.stl");
-  EXPECT_EQ(r.svgs.size(), 5u);
+  EXPECT_EQ(r.svgs.size(), 6u);
+  EXPECT_EQ(r.svgs.back().first, "assembly.svg");
+  // The tilt plot's legend is right of its plot area, never over a curve: the area ends at
+  // x = W − 196 and every legend entry starts after it.
+  const std::string& tilt = r.svgs[0].second;
+  std::smatch box;
+  ASSERT_TRUE(std::regex_search(tilt, box, std::regex("viewBox=\"0 0 ([0-9.]+) ")));
+  const double plot_right = std::stod(box[1]) - 196;
+  const std::regex legend_text("<text x=\"([0-9.]+)\" y=\"[0-9.]+\">azimuth");
+  int entries = 0;
+  for (auto it = std::sregex_iterator(tilt.begin(), tilt.end(), legend_text);
+       it != std::sregex_iterator(); ++it, ++entries)
+    EXPECT_GT(std::stod((*it)[1]), plot_right);
+  EXPECT_EQ(entries, 5);
+  // The histogram's ticks are round leans in degrees: 0, then steps of 1, 2 or 5 × 10^k.
+  const std::string& tol = r.svgs[4].second;
+  const std::regex tick(">([0-9.]+)°</text>");
+  std::vector<double> ticks;
+  for (auto it = std::sregex_iterator(tol.begin(), tol.end(), tick); it != std::sregex_iterator();
+       ++it)
+    ticks.push_back(std::stod((*it)[1]));
+  ASSERT_GE(ticks.size(), 2u) << tol;
+  EXPECT_EQ(ticks[0], 0.0);
+  const double step = ticks[1] - ticks[0];
+  const double mantissa = step / std::pow(10.0, std::floor(std::log10(step)));
+  EXPECT_TRUE(std::abs(mantissa - 1) < 1e-6 || std::abs(mantissa - 2) < 1e-6 ||
+              std::abs(mantissa - 5) < 1e-6)
+      << step;
+  for (std::size_t i = 1; i < ticks.size(); ++i)
+    EXPECT_NEAR(ticks[i] - ticks[i - 1], step, 1e-6 * step);
+  EXPECT_NE(r.html.find("<h2>Assembly</h2>"), std::string::npos);
   for (const auto& [name, svg] : r.svgs) {
     EXPECT_NE(svg.find("<svg"), std::string::npos) << name;
     EXPECT_NE(r.html.find(svg.substr(0, 200)), std::string::npos) << name << " is inlined";
@@ -106,7 +140,14 @@ TEST(ToyReport, RendersInHeadlessChromiumWithoutConsoleErrorsAndDrawsThe3dView) 
   const test::CommandResult d = test::run_command(dom);
   ASSERT_EQ(d.exit_code, 0) << d.err;
   EXPECT_NE(d.out.find("data-view3d=\"drawn\""), std::string::npos) << "the 3D view did not draw";
-  EXPECT_NE(d.out.find("triangles drawn"), std::string::npos);
+  // The opaque base's back faces are culled, so the painter's sort cannot put them over its
+  // front (the rim artefacts): fewer triangles are painted than the parts have.
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(d.out, m, std::regex("([0-9]+) of ([0-9]+) triangles drawn")))
+      << d.out.substr(0, 2000);
+  const long painted = std::stol(m[1]), total = std::stol(m[2]);
+  EXPECT_GT(painted, total / 3);
+  EXPECT_LT(painted, total);
   EXPECT_EQ(d.err.find("Uncaught"), std::string::npos) << d.err;
   EXPECT_EQ(d.err.find(":ERROR:CONSOLE"), std::string::npos) << d.err;
 }

@@ -2,7 +2,8 @@
 // The 3D view of report.html (a tiny canvas renderer), inlined into the page.
 namespace rolypoly::report::assets {
 inline constexpr const char* kView3dJs = R"JS(
-// A tiny canvas renderer: orthographic, painter's algorithm, flat shading. Drag to turn.
+// A tiny canvas renderer: orthographic, painter's algorithm with back faces culled, flat
+// shading. Drag to turn.
 (function () {
   const D = JSON.parse(document.getElementById('toy-data').textContent);
   const canvas = document.getElementById('view3d');
@@ -13,6 +14,7 @@ inline constexpr const char* kView3dJs = R"JS(
     return [Math.round(40 + 200 * t), Math.round(110 + 40 * Math.sin(Math.PI * t)), Math.round(230 - 190 * t)];
   };
   const parts = D.parts.map((p) => ({ v: p.v, t: p.t, f: p.f, alpha: p.alpha }));
+  let painted = 0;
   function draw() {
     const w = canvas.width, h = canvas.height;
     ctx.fillStyle = '#f7f7f4';
@@ -34,11 +36,15 @@ inline constexpr const char* kView3dJs = R"JS(
         const vx = d[0] - a[0], vy = d[1] - a[1], vz = d[2] - a[2];
         const nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
         const len = Math.hypot(nx, ny, nz) || 1;
+        // Back faces of opaque parts are hidden by their front: drawing them only lets the
+        // painter's sort get the rim wrong.
+        if (p.alpha >= 1 && nz >= 0) continue;
         const shade = 0.35 + 0.65 * Math.abs(0.3 * nx / len + 0.5 * ny / len - 0.8 * nz / len);
         tris.push({ a, b, d, depth: a[2] + b[2] + d[2], shade, f: p.f[i / 3], alpha: p.alpha });
       }
     }
     tris.sort((x, y) => y.depth - x.depth);
+    painted = tris.length;
     const X = (p) => w / 2 + s * p[0], Y = (p) => h / 2 - s * p[1];
     for (const t of tris) {
       const [r, g, b] = colour(t.f);
@@ -78,7 +84,8 @@ inline constexpr const char* kView3dJs = R"JS(
   draw();
   document.body.setAttribute('data-view3d', 'drawn');
   document.getElementById('view3d-status').textContent =
-    D.parts.reduce((n, p) => n + p.t.length / 3, 0) + ' triangles drawn';
+    painted + ' of ' + D.parts.reduce((n, p) => n + p.t.length / 3, 0) +
+    ' triangles drawn (back faces of the opaque base hidden)';
 })();
 )JS";
 }  // namespace rolypoly::report::assets
