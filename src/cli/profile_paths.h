@@ -3,15 +3,29 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "core/result.h"
 #include "print_model/profiles.h"
 
 namespace rolypoly::cli {
 
-// --profiles if given, else ROLYPOLY_PROFILES, else the source tree's (a build run in
-// place), else the installed share folder.
+// The profiles folder, first of: --profiles; $ROLYPOLY_PROFILES; ../share/rolypoly/profiles
+// beside the executable (an install to any prefix, moved or not); the source tree's (a build
+// run in place); rolypoly/profiles in each of $XDG_DATA_DIRS (default /usr/local/share,
+// /usr/share); the install prefix it was configured for. `tried` lists the places looked at.
+struct ProfilesFolder {
+  std::filesystem::path path;  // empty when none exists
+  std::vector<std::filesystem::path> tried;
+};
+ProfilesFolder find_profiles_folder(const std::string& flag);
+
+// find_profiles_folder's path, or the first place tried when none exists (so that errors
+// name a folder).
 std::filesystem::path profiles_dir(const std::string& flag);
+
+// kIo naming every place looked at and what to do, when no profiles folder exists.
+Status check_profiles_folder(const ProfilesFolder& folder);
 
 struct ProfileSet {
   print_model::Material material;

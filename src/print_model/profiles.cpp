@@ -305,12 +305,36 @@ Result<std::filesystem::path> find_profile(const std::filesystem::path& dir,
                     (dir / kind_folder).string());
 }
 
+namespace {
+
+// The "kind" a profile folder's profiles have: printers/ also holds the firmware and USB
+// tables, which are not printer profiles.
+std::string_view folder_kind(std::string_view folder) {
+  if (folder == "materials") return "material";
+  if (folder == "printers") return "printer";
+  return folder;
+}
+
+bool is_profile_of_kind(const std::filesystem::path& file, std::string_view kind) {
+  std::ifstream in(file, std::ios::binary);
+  std::string text(1 << 20, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  const json doc = json::parse(text, nullptr, false);
+  return doc.is_object() && doc.contains("kind") && doc["kind"].is_string() &&
+         doc["kind"].get<std::string>() == kind;
+}
+
+}  // namespace
+
 std::vector<std::string> list_profiles(const std::filesystem::path& dir,
                                        std::string_view kind_folder) {
   std::vector<std::string> ids;
   std::error_code ec;
+  const std::string_view kind = folder_kind(kind_folder);
   for (const auto& entry : std::filesystem::directory_iterator(dir / kind_folder, ec))
-    if (entry.path().extension() == ".json") ids.push_back(entry.path().stem().string());
+    if (entry.path().extension() == ".json" && is_profile_of_kind(entry.path(), kind))
+      ids.push_back(entry.path().stem().string());
   std::sort(ids.begin(), ids.end());
   return ids;
 }

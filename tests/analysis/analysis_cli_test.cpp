@@ -14,11 +14,12 @@ TEST(AnalysisCli, DesignWritesTheReportAndPrintsItsFiguresWithUnits) {
   test::TempDir dir;
   const std::string out = dir.file("spot_toy");
   const fs::path example = fs::path(ROLYPOLY_SOURCE_DIR) / "examples" / "spot.stl";
-  const test::CommandResult r = test::run_command(
-      {ROLYPOLY_CLI_PATH, "design", example.string(), "--up", "+y", "--height", "80", "-o", out});
+  const test::CommandResult r =
+      test::run_command({ROLYPOLY_CLI_PATH, "design", example.string(), "--up", "+y", "--height",
+                         "80", "-o", out, "--verbose"});
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
-  for (const char* f :
-       {"report.html", "tilt.svg", "tilt_polar.svg", "rocking.svg", "section.svg", "tolerance.svg"})
+  for (const char* f : {"report.html", "tilt.svg", "tilt_polar.svg", "rocking.svg", "section.svg",
+                        "tolerance.svg", "assembly.svg"})
     EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
   for (const char* s : {"rights itself from up to", "° (worst azimuth", " mJ", "period",
                         " s (formula", "% of 1000", "expected lean", "report.html"})

@@ -17,8 +17,10 @@ namespace {
 const std::string kCli = ROLYPOLY_CLI_PATH;
 const std::string kBad = std::string(ROLYPOLY_TEST_DATA_DIR) + "/bad/";
 
-test::CommandResult design(const std::string& file, const test::TempDir& dir) {
-  return test::run_command({kCli, "design", kBad + file, "--height", "40", "-o", dir.file("toy")});
+test::CommandResult design(const std::string& file, const test::TempDir& dir,
+                           const std::string& height = "40") {
+  return test::run_command(
+      {kCli, "design", kBad + file, "--height", height, "-o", dir.file("toy")});
 }
 
 // Refused: exit 4, "error: <file>: not a closed solid: ..." with what to do, and one
@@ -38,10 +40,11 @@ void expect_refused(const std::string& file, const std::vector<std::string>& def
 }
 
 // Repaired: exit 0, the summary names the file and the repair with its count.
-void expect_repaired(const std::string& file, const std::string& mesh_line) {
+void expect_repaired(const std::string& file, const std::string& mesh_line,
+                     const std::string& height = "40") {
   SCOPED_TRACE(file);
   test::TempDir dir;
-  const test::CommandResult r = design(file, dir);
+  const test::CommandResult r = design(file, dir, height);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("rolypoly design: " + kBad + file + "\n"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("  mesh          " + mesh_line + "\n"), std::string::npos) << r.out;
@@ -91,9 +94,10 @@ TEST(DesignBadMesh, DegenerateTrianglesAreRemoved) {
                   "vertex no longer used");
 }
 
-// Several disjoint shells are a solid: nothing to repair, the count is in the summary.
+// Several disjoint shells are a solid: nothing to repair, the count is in the summary. The
+// shells stand far apart: at 40 mm the toy is 215 mm deep, more than the printer's bed.
 TEST(DesignBadMesh, SeveralShellsAreDesignedAsOneToy) {
-  expect_repaired("several_shells.obj", "24 triangles, 2 shell(s)");
+  expect_repaired("several_shells.obj", "24 triangles, 2 shell(s)", "30");
 }
 
 }  // namespace

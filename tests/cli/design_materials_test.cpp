@@ -31,8 +31,11 @@ double tolerance_share(const std::string& out) {
 }
 
 test::CommandResult design(const std::string& folder, std::vector<std::string> extra) {
-  std::vector<std::string> argv{kCli, "design", kExample.string(), "--up", "+y", "--height", "20",
-                                "-o", folder};
+  // --verbose: the per-part materials, the candidates and the tolerance share are the physics
+  // lines; --min-success 0: PLA alone at 20 mm is below 95 % on purpose (it would exit 5).
+  std::vector<std::string> argv{
+      kCli, "design", kExample.string(), "--up",          "+y", "--height", "20",
+      "-o", folder,   "--verbose",       "--min-success", "0"};
   argv.insert(argv.end(), extra.begin(), extra.end());
   return test::run_command(argv);
 }

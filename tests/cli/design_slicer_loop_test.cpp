@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -55,6 +56,17 @@ TEST_P(DesignSlicerLoop, BringsTheAsSlicedCentreOfMassOntoTheAxisInAtMostThreeRo
       << note;
   EXPECT_LE(std::stoi(m[1]), 3);
   EXPECT_EQ(note.find("not within"), std::string::npos) << note;
+  // The summary gives the slicer's print time, and every shift it or design.json's notes
+  // name is the one design.json records (the refit may have moved U since the design).
+  EXPECT_NE(d.out.find("print time    "), std::string::npos) << d.out;
+  const auto& shift = design["upper"]["shift_on_base_mm"];
+  const double moved = std::hypot(shift[0].get<double>(), shift[1].get<double>());
+  std::string texts = d.out;
+  for (const auto& n : design["notes"]) texts += "\n" + n.get<std::string>();
+  const std::regex shifted("(?:shifted|puts U) ([0-9.]+) mm");
+  for (auto it = std::sregex_iterator(texts.begin(), texts.end(), shifted);
+       it != std::sregex_iterator(); ++it)
+    EXPECT_NEAR(std::stod((*it)[1]), moved, 0.006) << (*it)[0];
 
   // The G-code of the last round, measured on its own.
   std::vector<std::string> verify = {kCli, "verify", folder + "/" + c.gcode, "--json", "-q"};
