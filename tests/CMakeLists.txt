@@ -57,3 +57,9 @@ add_test(NAME Layering.AnIncludeAgainstTheLayersDoesNotBuild
                  -DINCLUDE_DIR=${CMAKE_BINARY_DIR}/include/rolypoly_mesh
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/layering
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_include_refused.cmake)
+
+# The install, tested from this build (CI builds it from a clean clone): see the script.
+add_test(NAME Install.IntoATemporaryPrefixWithTheSourceOutOfReach
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(Install.IntoATemporaryPrefixWithTheSourceOutOfReach PROPERTIES TIMEOUT 600)
