@@ -36,9 +36,13 @@ BuildVolumeFit build_volume_fit(const Vec3& u, const Vec3& b,
                               printer.max_height_mm);
   else
     fit.binding = fmt::format(
-        "side by side the parts need {:.1f} × {:.1f} mm of the {} × {} mm bed of the {}",
+        "side by side the parts need {:.1f} × {:.1f} mm of the {} × {} mm bed of the {}{}",
         fit.along_y ? std::max(u.x(), b.x()) : u.x() + gap_mm + b.x(),
-        fit.along_y ? u.y() + gap_mm + b.y() : std::max(u.y(), b.y()), bx, by, printer.name);
+        fit.along_y ? u.y() + gap_mm + b.y() : std::max(u.y(), b.y()), bx, by, printer.name,
+        s_height < 1.0
+            ? fmt::format(", and the {} part is {:.1f} mm tall where it prints {:.0f} mm",
+                          u.z() >= b.z() ? "upper" : "base", tallest, printer.max_height_mm)
+            : "");
   return fit;
 }
 
