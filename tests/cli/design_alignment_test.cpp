@@ -59,6 +59,8 @@ TEST(DesignAlignment, ADesignWithoutAPegGetsAJigThatHoldsUsFootWhereTheDesignPut
   bool listed = false;
   for (const auto& f : d["files"]) listed = listed || f == "jig.stl";
   EXPECT_TRUE(listed);
+  EXPECT_EQ(d["alignment"]["kind"], "jig");
+  EXPECT_EQ(d["alignment"]["file"], "jig.stl");
   EXPECT_NE(test::read_text(out + "/report.html").find("<h2>Assembly</h2>"), std::string::npos);
 
   Result<mesh::TriangleMesh> jig = mesh::read_mesh(out + "/jig.stl");
@@ -148,6 +150,7 @@ TEST(DesignAlignment, APegIsOptInAndWarnsThatLNeedsSupports) {
   std::ifstream in(dir.file("o") + "/design.json");
   const nlohmann::json d = nlohmann::json::parse(in);
   ASSERT_FALSE(d["base"]["peg"].is_null());
+  EXPECT_EQ(d["alignment"]["kind"], "peg");
   EXPECT_NE(r.err.find("print L with supports"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir.file("o") + "/jig.stl"));
   EXPECT_NE(r.out.find("peg in U's socket"), std::string::npos) << r.out;
