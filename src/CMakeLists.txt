@@ -121,7 +121,7 @@ rolypoly_library(rolypoly_slicer TOPICS slicer
   PRIVATE_HEADERS slicer/xml_text.h
   DEPENDS rolypoly_record rolypoly_mesh)
 rolypoly_library(rolypoly_verify TOPICS verify
-  DEPENDS rolypoly_gcode rolypoly_record)
+  DEPENDS rolypoly_gcode rolypoly_record rolypoly_slicer)
 rolypoly_library(rolypoly_postprocess TOPICS postprocess
   PRIVATE_HEADERS postprocess/sparse_moves.h postprocess/upper_cells.h
   DEPENDS rolypoly_verify)

@@ -30,9 +30,9 @@
 #include "mesh/write_stl.h"
 #include "print_model/density_choice.h"
 #include "record/make_record.h"
-#include "slicer/design_folder.h"
-#include "report/previous_design.h"
+#include "record/previous_design.h"
 #include "report/toy_report.h"
+#include "slicer/design_folder.h"
 #include "slicer/plate.h"
 #include "slicer/slice_job.h"
 #include "threemf/threemf_reader.h"
@@ -444,7 +444,7 @@ int run_design(const DesignArgs& a) {
 
   analysis::ToyAnalysis an = analyse(d, a, s, tessellation);
   analysis::Verdict verdict = analysis::toy_verdict(d.check, an, a.min_success_percent / 100.0);
-  if (Status removed = report::remove_previous_design(folder); !removed) {
+  if (Status removed = record::remove_previous_design(folder); !removed) {
     term.error(removed.error());
     return kExitOutput;
   }
@@ -514,7 +514,8 @@ int run_design(const DesignArgs& a) {
     return kExitOutput;
   }
   if (a.json) {
-    fmt::print("{}\n", record::to_json(record::make_design_record(d, in, validation, files)).dump(2));
+    fmt::print("{}\n",
+               record::to_json(record::make_design_record(d, in, validation, files)).dump(2));
   } else {
     print_design_summary(d, in, validation, an, verdict, folder, extras);
   }

@@ -20,7 +20,7 @@ std::string format_duration(double seconds) {
   return fmt::format("{} h {} min", minutes / 60, minutes % 60);
 }
 
-void print_physics(const design::Design& d, const report::DesignInputs& in,
+void print_physics(const design::Design& d, const record::DesignInputs& in,
                    const mesh::ValidationReport& v) {
   const design::ToyCheck& c = d.check;
   const auto& s = in.settings;
@@ -142,7 +142,7 @@ double filament_length_m(double mass_g, double density_g_cm3, double diameter_mm
   return mass_g / (density_g_cm3 / 1000.0) / area_mm2 / 1000.0;
 }
 
-void print_design_summary(const design::Design& d, const report::DesignInputs& in,
+void print_design_summary(const design::Design& d, const record::DesignInputs& in,
                           const mesh::ValidationReport& v, const analysis::ToyAnalysis& an,
                           const analysis::Verdict& verdict, const std::filesystem::path& folder,
                           const SummaryExtras& extras) {

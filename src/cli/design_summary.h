@@ -11,7 +11,7 @@
 #include "analysis/verdict.h"
 #include "design/design_toy.h"
 #include "mesh/validate.h"
-#include "report/design_record.h"
+#include "record/make_record.h"
 
 namespace rolypoly::cli {
 
@@ -23,7 +23,7 @@ struct SummaryExtras {
   bool jig = false;  // jig.stl was written
 };
 
-void print_design_summary(const design::Design& design, const report::DesignInputs& inputs,
+void print_design_summary(const design::Design& design, const record::DesignInputs& inputs,
                           const mesh::ValidationReport& validation,
                           const analysis::ToyAnalysis& analysis, const analysis::Verdict& verdict,
                           const std::filesystem::path& folder, const SummaryExtras& extras);

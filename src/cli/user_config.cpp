@@ -5,7 +5,7 @@
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
-#include "mesh/file_bytes.h"
+#include "core/file_bytes.h"
 
 namespace rolypoly::cli {
 
@@ -51,7 +51,7 @@ Result<UserConfig> load_user_config() {
   const std::filesystem::path file = user_config_path();
   std::error_code ec;
   if (file.empty() || !std::filesystem::exists(file, ec)) return UserConfig{};
-  Result<std::string> text = mesh::read_file_bytes(file, std::uint64_t{1} << 20);
+  Result<std::string> text = read_file_bytes(file, std::uint64_t{1} << 20);
   if (!text) return text.error();
   return parse_user_config(*text, file);
 }

@@ -111,7 +111,7 @@ struct ResultRecord {
   // any), and every balance figure; design.json has U's and L's under "upper" and "base".
   design::ToyCheck check;
   double objective = 0.0, certified_gap = 0.0;
-  double objective_mass_term = 0.0;       // eq. 23's first term: L's volume over U's, at U's density
+  double objective_mass_term = 0.0;  // eq. 23's first term: L's volume over U's, at U's density
   double base_to_upper_mass_ratio = 0.0;  // m_L / m_U, each at its own density
   int rounds = 0;
   std::optional<VerdictRecord> verdict;  // absent when the design was not analysed
@@ -120,7 +120,7 @@ struct ResultRecord {
 
 // How U's place on L is set at assembly: L's peg in U's socket, the printed jig, or nothing.
 struct AlignmentRecord {
-  std::string kind = "none";     // "peg", "jig" or "none"
+  std::string kind = "none";      // "peg", "jig" or "none"
   std::optional<double> play_mm;  // the sideways play it leaves
   std::string file;               // jig.stl; empty for a peg or none
 };

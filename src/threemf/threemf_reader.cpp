@@ -649,7 +649,7 @@ Result<mesh::TriangleMesh> read_3mf_from_memory(std::string_view bytes,
 
 Result<SkippedVolumes> skipped_volumes_of_3mf(const std::filesystem::path& path,
                                               const mesh::ReadLimits& limits) {
-  Result<std::string> bytes = mesh::read_file_bytes(path, limits.max_file_bytes);
+  Result<std::string> bytes = read_file_bytes(path, limits.max_file_bytes);
   if (!bytes) return bytes.error();
   Result<ModelParts> parts = read_3mf_parts(*bytes, path.string(), limits);
   if (!parts) return parts.error();

@@ -4,6 +4,7 @@
 
 #include <system_error>
 
+#include "record/design_record.h"
 #include "slicer/run_slicer.h"
 #include "verify/slicer_fit.h"
 #include "verify/verify.h"
@@ -18,7 +19,7 @@ void say(const LoopLog& log, const std::string& line) {
 // One slicing round: write the folder, slice it, and measure the G-code as printed.
 struct Sliced {
   std::filesystem::path gcode;
-  DesignRecord record;
+  record::DesignRecord record;
   design::ToyCheck as_sliced;
   std::optional<double> print_time_s;
 };
@@ -31,7 +32,7 @@ Result<Sliced> slice_round(const design::Design& d, const std::filesystem::path&
   if (Status w = write_folder(d); !w) return w.error();
   Result<slicer::SliceOutcome> sliced = slicer::slice_design_folder(request);
   if (!sliced) return sliced.error();
-  Result<DesignRecord> record = load_design_record(folder / "design.json");
+  Result<record::DesignRecord> record = record::read_design_record(folder / "design.json");
   if (!record) return record.error();
   Result<VerifyReport> as_sliced = verify_print(sliced->gcode, *record, read);
   if (!as_sliced) return as_sliced.error();

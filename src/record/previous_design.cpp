@@ -1,10 +1,10 @@
-#include "report/previous_design.h"
+#include "record/previous_design.h"
 
 #include <nlohmann/json.hpp>
 
-#include "mesh/file_bytes.h"
+#include "core/file_bytes.h"
 
-namespace rolypoly::report {
+namespace rolypoly::record {
 namespace {
 
 using nlohmann::json;
@@ -42,7 +42,7 @@ std::vector<std::string> listed_files(const json& d) {
 }  // namespace
 
 std::vector<std::filesystem::path> previous_design_files(const std::filesystem::path& folder) {
-  Result<std::string> text = mesh::read_file_bytes(folder / "design.json", std::uint64_t{1} << 28);
+  Result<std::string> text = read_file_bytes(folder / "design.json", std::uint64_t{1} << 28);
   if (!text) return {};
   const json d = json::parse(*text, nullptr, false);
   if (d.is_discarded() || !d.is_object() || !d.contains("tool") || !d["tool"].is_object() ||
@@ -73,4 +73,4 @@ Status remove_previous_design(const std::filesystem::path& folder) {
   return ok_status();
 }
 
-}  // namespace rolypoly::report
+}  // namespace rolypoly::record

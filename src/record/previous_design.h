@@ -9,7 +9,7 @@
 
 #include "core/result.h"
 
-namespace rolypoly::report {
+namespace rolypoly::record {
 
 // The earlier design's files, relative to `folder`, that exist; none when the folder has no
 // design.json or its design.json is not rolypoly's. Names that leave the folder (absolute,
@@ -20,4 +20,4 @@ std::vector<std::filesystem::path> previous_design_files(const std::filesystem::
 // empty. Errors: kIo naming the file that could not be removed.
 Status remove_previous_design(const std::filesystem::path& folder);
 
-}  // namespace rolypoly::report
+}  // namespace rolypoly::record
