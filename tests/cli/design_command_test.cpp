@@ -1,4 +1,5 @@
 // Integration tests: the real `rolypoly design` binary on real files.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -106,8 +107,10 @@ struct SharedMesh {
   const char* up;
 };
 
-// Every clean mesh of ../shared/meshes designs into a toy that rights itself at 60, 90
-// and 120 mm (issue 6); the large bunny is left to the benchmark.
+// Every clean mesh of tests/data/mesh designs into a toy that rights itself at 60, 90 and
+// 120 mm, or, when the toy would not fit the printer's bed at that size, is refused with the
+// largest height that fits, and designs at that height; the large bunny is left to the
+// benchmark.
 TEST(DesignCommand, EveryCleanSharedMeshRightsItselfAtThreeSizes) {
   const SharedMesh clean[] = {{"spot.stl", "+y"},        {"homer.stl", "+y"},
                               {"cactus.stl", "+z"},      {"screwdriver.stl", "+z"},
@@ -119,6 +122,19 @@ TEST(DesignCommand, EveryCleanSharedMeshRightsItselfAtThreeSizes) {
       const test::CommandResult r =
           test::run_command({kCli, "design", (kMeshes / m.file).string(), "--up", m.up, "--height",
                              height, "-o", dir.file("o"), "-q"});
+      if (r.exit_code == 5 && r.err.find("does not fit the printer") != std::string::npos) {
+        const std::string marker = "the largest --height that fits is about ";
+        const std::size_t at = r.err.find(marker);
+        ASSERT_NE(at, std::string::npos) << r.err;
+        const double fits = std::stod(r.err.substr(at + marker.size()));
+        EXPECT_LT(fits, std::stod(height)) << r.err;
+        const test::CommandResult again =
+            test::run_command({kCli, "design", (kMeshes / m.file).string(), "--up", m.up,
+                               "--height", fmt::format("{:.0f}", fits), "-o", dir.file("o"), "-q"});
+        EXPECT_EQ(again.exit_code, 0) << m.file << " at the " << fits << " mm that fit:\n"
+                                      << again.err << again.out;
+        continue;
+      }
       EXPECT_EQ(r.exit_code, 0) << m.file << " at " << height << " mm:\n" << r.err << r.out;
     }
 }

@@ -74,6 +74,44 @@ TEST(DesignRecord, RoundTripKeepsEveryField) {
   EXPECT_EQ(back->plate->base.region_file, "");
 }
 
+// What the maker's summary rests on: the analysis's verdict, how U is aligned on L, and the
+// folder's files (a later design removes exactly those).
+TEST(DesignRecord, VerdictAlignmentAndFilesRoundTrip) {
+  DesignRecord r = tower_record();
+  r.result.verdict =
+      VerdictRecord{false, "Rights itself in only 18.3 % of printed toys", 0.183, 0.95};
+  r.result.printable_files = false;
+  r.alignment = AlignmentRecord{"jig", 0.4, "jig.stl"};
+  r.files = {"design.json", "report.html", "jig.stl"};
+  Result<DesignRecord> back = parse_design_record(text_of(r), "design.json");
+  ASSERT_TRUE(back) << back.error().describe();
+  EXPECT_EQ(to_json(*back).dump(), to_json(r).dump());
+  ASSERT_TRUE(back->result.verdict);
+  EXPECT_FALSE(back->result.verdict->rights_itself);
+  EXPECT_DOUBLE_EQ(back->result.verdict->success_share, 0.183);
+  EXPECT_FALSE(back->result.printable_files);
+  EXPECT_EQ(back->alignment.kind, "jig");
+  EXPECT_EQ(back->files, r.files);
+  // The verdict decides "rights_itself"; the balance alone keeps its own key.
+  const json j = to_json(r);
+  EXPECT_FALSE(j["result"]["rights_itself"].get<bool>());
+  EXPECT_EQ(j["result"]["balance_rights_itself"].get<bool>(), r.result.check.rights_itself());
+  json bad = j;
+  bad["alignment"]["kind"] = "glue";
+  Result<DesignRecord> refused = parse_design_record(bad.dump(), "design.json");
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.error().message.find("alignment.kind is \"glue\""), std::string::npos)
+      << refused.error().describe();
+}
+
+// A design written with its jig records the jig; one without records neither.
+TEST(DesignRecord, AlignmentFollowsTheFilesWritten) {
+  const DesignRecord& plain = tower_record();
+  EXPECT_EQ(plain.alignment.kind, plain.base.peg ? "peg" : "none");
+  EXPECT_FALSE(plain.files.empty());
+  EXPECT_EQ(plain.files.back(), "design.json");
+}
+
 TEST(DesignRecord, HashTellsTwoDesignsApart) {
   DesignRecord other = tower_record();
   other.regions[0].fraction += 1e-6;
