@@ -19,7 +19,7 @@ void say(const LoopLog& log, const std::string& line) {
 // One slicing round: write the folder, slice it, and measure the G-code as printed.
 struct Sliced {
   std::filesystem::path gcode;
-  record::DesignRecord record;
+  Design design;  // the record and its meshes, as verify read them
   design::ToyCheck as_sliced;
   std::optional<double> print_time_s;
 };
@@ -32,11 +32,11 @@ Result<Sliced> slice_round(const design::Design& d, const std::filesystem::path&
   if (Status w = write_folder(d); !w) return w.error();
   Result<slicer::SliceOutcome> sliced = slicer::slice_design_folder(request);
   if (!sliced) return sliced.error();
-  Result<record::DesignRecord> record = record::read_design_record(folder / "design.json");
-  if (!record) return record.error();
-  Result<VerifyReport> as_sliced = verify_print(sliced->gcode, *record, read);
+  Result<Design> design = load_design(folder / "design.json");
+  if (!design) return design.error();
+  Result<VerifyReport> as_sliced = verify_print(sliced->gcode, *design, read);
   if (!as_sliced) return as_sliced.error();
-  return Sliced{sliced->gcode, std::move(*record), as_sliced->check,
+  return Sliced{sliced->gcode, std::move(*design), as_sliced->check,
                 as_sliced->extrusion.estimated_time_s};
 }
 
@@ -89,7 +89,7 @@ Result<SlicerLoopResult> fit_design_to_slicer(
       break;
     }
     if (round == options.max_rounds) break;
-    Result<SlicedCells> cells = measure_sliced_cells(sliced->gcode, sliced->record, read);
+    Result<SlicedCells> cells = measure_sliced_cells(sliced->gcode, sliced->design.record, read);
     if (!cells) return cells.error();
     Result<RefitOutcome> refit = refit_infill(d, settings, *cells);
     if (!refit) return refit.error();
