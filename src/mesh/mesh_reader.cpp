@@ -3,19 +3,12 @@
 #include <fmt/format.h>
 
 #include "core/file_bytes.h"
+#include "core/text.h"
 #include "mesh/read_detail.h"
 #include "threemf/threemf_reader.h"
 
 namespace rolypoly::mesh {
 namespace {
-
-std::string lower(std::string_view text) {
-  std::string out(text);
-  for (char& c : out) {
-    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
-  }
-  return out;
-}
 
 bool starts_with_word(std::string_view text, std::string_view word) {
   return text.substr(0, word.size()) == word &&
@@ -64,7 +57,7 @@ Result<TriangleMesh> read_mesh_from_memory(std::string_view bytes, std::string_v
                                   bytes.size(), limits.max_file_bytes),
                       std::string(name_for_errors));
   }
-  std::string kind = lower(format);
+  std::string kind = ascii_lower(format);
   if (kind.empty()) {
     kind = std::string(sniff_mesh_format(bytes));
     if (kind.empty()) {
@@ -89,7 +82,7 @@ Result<TriangleMesh> read_mesh_from_memory(std::string_view bytes, std::string_v
 Result<TriangleMesh> read_mesh(const std::filesystem::path& path, const ReadLimits& limits) {
   Result<std::string> bytes = read_file_bytes(path, limits.max_file_bytes);
   if (!bytes) return bytes.error();
-  const std::string extension = lower(path.extension().string());
+  const std::string extension = ascii_lower(path.extension().string());
   std::string_view format;
   if (extension == ".stl" || extension == ".obj" || extension == ".off" || extension == ".ply" ||
       extension == ".3mf") {

@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -12,6 +11,7 @@
 #include <unordered_map>
 
 #include "core/file_bytes.h"
+#include "core/text.h"
 #include "mesh/read_detail.h"
 #include "threemf/zip_archive.h"
 
@@ -111,12 +111,7 @@ class Package {
   }
   std::optional<std::size_t> find(std::string_view entry_name) const {
     if (zip_) return zip_->find(entry_name);
-    if (entry_name.size() != kModelPart.size()) return std::nullopt;
-    for (std::size_t i = 0; i < kModelPart.size(); ++i) {
-      const auto c = static_cast<unsigned char>(entry_name[i]);
-      if (std::tolower(c) != std::tolower(static_cast<unsigned char>(kModelPart[i])))
-        return std::nullopt;
-    }
+    if (!equals_ignoring_case(entry_name, kModelPart)) return std::nullopt;
     return 0;
   }
   Result<std::string> read(std::size_t index) {
@@ -172,14 +167,6 @@ class Reader {
   SkippedVolumes skipped_;
 };
 
-std::string lower(std::string_view text) {
-  std::string out(text);
-  for (char& c : out) {
-    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
-  }
-  return out;
-}
-
 std::string_view local_name(std::string_view qualified) {
   const std::size_t colon = qualified.find(':');
   return colon == std::string_view::npos ? qualified : qualified.substr(colon + 1);
@@ -226,7 +213,7 @@ std::string cura_mesh_kind(pugi::xml_node object) {
       if (name != "cura:infill_mesh" && name != "cura:cutting_mesh" &&
           name != "cura:anti_overhang_mesh" && name != "cura:support_mesh")
         continue;
-      if (lower(trim(m.child_value())) == "true") return std::string(name);
+      if (ascii_lower(trim(m.child_value())) == "true") return std::string(name);
     }
   }
   return {};
@@ -251,7 +238,7 @@ Result<std::string> Reader::find_root_part() {
   }
   if (package_.find("3D/3dmodel.model")) return std::string("3D/3dmodel.model");
   for (const std::string& entry : package_.entry_names()) {
-    if (entry.size() > 6 && lower(entry.substr(entry.size() - 6)) == ".model") return entry;
+    if (entry.size() > 6 && ascii_lower(entry.substr(entry.size() - 6)) == ".model") return entry;
   }
   return make_error(ErrorCode::kParse,
                     "the archive has no 3D model part (3D/3dmodel.model); it is not a 3MF "
@@ -262,7 +249,7 @@ Result<std::string> Reader::find_root_part() {
 Result<Part*> Reader::load_part(std::string_view path, const Part* from, pugi::xml_node from_node) {
   std::string_view clean = path;
   while (!clean.empty() && clean.front() == '/') clean.remove_prefix(1);
-  const std::string key = lower(clean);
+  const std::string key = ascii_lower(clean);
   if (auto it = parts_.find(key); it != parts_.end()) return it->second.get();
   const auto index = package_.find(clean);
   if (!index) {

@@ -6,16 +6,10 @@
 #include <cassert>
 #include <cstdio>
 
+#include "core/text.h"
+
 namespace rolypoly::threemf {
 namespace {
-
-std::string lower(std::string_view text) {
-  std::string out(text);
-  for (char& c : out) {
-    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
-  }
-  return out;
-}
 
 // Names that could address something outside the archive if anyone extracted it: we never
 // do, but such names only come from crafted files.
@@ -100,9 +94,9 @@ Result<ZipReader> ZipReader::open(std::string_view bytes, std::string_view name,
 }
 
 std::optional<std::size_t> ZipReader::find(std::string_view entry_name) const {
-  const std::string wanted = lower(entry_name);
+  const std::string wanted = ascii_lower(entry_name);
   for (std::size_t i = 0; i < names_.size(); ++i) {
-    if (lower(names_[i]) == wanted) return i;
+    if (ascii_lower(names_[i]) == wanted) return i;
   }
   return std::nullopt;
 }
