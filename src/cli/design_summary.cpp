@@ -20,8 +20,7 @@ std::string format_duration(double seconds) {
   return fmt::format("{} h {} min", minutes / 60, minutes % 60);
 }
 
-void print_physics(const design::Design& d, const record::DesignInputs& in,
-                   const mesh::ValidationReport& v) {
+void print_physics(const design::Design& d, const record::DesignInputs& in) {
   const design::ToyCheck& c = d.check;
   const auto& s = in.settings;
   fmt::print("  print         {} ({} perimeters, {:.2f} mm layers, {})\n", s.print.id,
@@ -188,7 +187,7 @@ void print_design_summary(const design::Design& d, const record::DesignInputs& i
   fmt::print("  swing         up to {:.0f}°; 0.1 mm of sideways error leans it {:.1f}°\n",
              c.amplitude_deg, c.lean_per_0_1mm_deg);
   if (extras.verbose) {
-    print_physics(d, in, v);
+    print_physics(d, in);
     if (in.base_material_choice) print_material_choice(*in.base_material_choice);
     print_analysis(an);
   }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <optional>
 #include <system_error>
 
@@ -200,20 +201,21 @@ std::string polar_svg(const ToyAnalysis& a) {
   // Ring labels on their ring, on a ray between the azimuth lines, over a white halo that
   // keeps the ring and the curves from running through them.
   for (int d = 30; d <= 180; d += 30) {
-    const double rr = R * d / 180.0, az = 292.5 * M_PI / 180;
+    const double rr = R * d / 180.0, az = 292.5 * std::numbers::pi / 180;
     o += fmt::format(
         "<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\" fill=\"#777\" font-size=\"10\" "
         "stroke=\"white\" stroke-width=\"3\" paint-order=\"stroke\">{}°</text>\n",
         cx + rr * std::cos(az), cy - rr * std::sin(az) + 3, d);
   }
   for (int az = 0; az < 360; az += 45)
-    o +=
-        fmt::format("<line x1=\"{}\" y1=\"{}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#eee\"/>\n", cx,
-                    cy, cx + R * std::cos(az * M_PI / 180), cy - R * std::sin(az * M_PI / 180));
+    o += fmt::format("<line x1=\"{}\" y1=\"{}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#eee\"/>\n",
+                     cx, cy, cx + R * std::cos(az * std::numbers::pi / 180),
+                     cy - R * std::sin(az * std::numbers::pi / 180));
   auto ring = [&](auto value, const char* colour, const char* name, double ly) {
     std::string pts;
     for (const analysis::TiltCurve& c : a.tilt.curves) {
-      const double rr = R * std::min(180.0, value(c)) / 180.0, az = c.azimuth_deg * M_PI / 180;
+      const double rr = R * std::min(180.0, value(c)) / 180.0,
+                   az = c.azimuth_deg * std::numbers::pi / 180;
       pts += fmt::format("{:.1f},{:.1f} ", cx + rr * std::cos(az), cy - rr * std::sin(az));
     }
     o += fmt::format("<polygon fill=\"none\" stroke=\"{}\" stroke-width=\"1.5\" points=\"{}\"/>\n",

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "slicer/slicer_settings.h"
-#include "xml_text.h"
 #include "threemf/zip_archive.h"
+#include "xml_text.h"
 
 namespace rolypoly::slicer {
 namespace {
@@ -150,8 +150,10 @@ std::optional<std::string> prusa_project_config(const Plate& plate) {
   if (filaments.empty()) return std::nullopt;
   auto per_extruder = [&](auto value, const char* separator) {
     std::string out;
-    for (std::size_t i = 0; i < filaments.size(); ++i)
-      out += (i ? separator : "") + value(filaments[i]);
+    for (std::size_t i = 0; i < filaments.size(); ++i) {
+      if (i) out += separator;
+      out += value(filaments[i]);
+    }
     return out;
   };
   auto all_stated = [&](double print_model::Material::*field) {

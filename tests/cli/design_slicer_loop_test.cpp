@@ -78,7 +78,7 @@ TEST_P(DesignSlicerLoop, BringsTheAsSlicedCentreOfMassOntoTheAxisInAtMostThreeRo
   ASSERT_EQ(v.exit_code, 0) << v.err;
   const nlohmann::json j = nlohmann::json::parse(v.out);
   EXPECT_LT(j["verdict"]["off_axis_mm"].get<double>(), 0.05);
-  // And it is the toy the design record describes (issue 7's hand-off targets).
+  // And it is the toy the design record describes.
   const double mass = j["toy"]["mass_g"].get<double>();
   const double designed = design["result"]["mass"]["mass_g"].get<double>();
   EXPECT_NEAR(mass, designed, 0.03 * designed);
@@ -88,9 +88,11 @@ TEST_P(DesignSlicerLoop, BringsTheAsSlicedCentreOfMassOntoTheAxisInAtMostThreeRo
   // its predicted sparse deposit within 10 % (one-cell regions of a few mm³ are noise).
   double total = 0.0;
   for (const auto& r : j["regions"]) total += r["predicted_sparse_mm3"].get<double>();
-  for (const auto& r : j["regions"])
-    if (r["predicted_sparse_mm3"].get<double>() > 0.05 * total)
+  for (const auto& r : j["regions"]) {
+    if (r["predicted_sparse_mm3"].get<double>() > 0.05 * total) {
       EXPECT_NEAR(r["ratio"].get<double>(), 1.0, 0.10) << r.dump();
+    }
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
