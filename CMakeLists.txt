@@ -25,7 +25,7 @@ if(CCACHE_PROGRAM)
   set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
-# Reproducible floating point: no fused multiply-add contraction (STYLE.md, Numerics).
+# Reproducible floating point: no fused multiply-add contraction (docs/style.md, "Numerics").
 add_compile_options(-ffp-contract=off -Wall -Wextra -Wno-psabi)
 if(ROLYPOLY_WERROR)
   add_compile_options(-Werror)

@@ -1,4 +1,4 @@
-// The bad-input corpus of tests/data/bad/ (made by its make_bad.py; issue 5): every file
+// The bad-input corpus of tests/data/bad/ (made by its make_bad.py): every file
 // gives its exact error code, and every error names the file and the place in it.
 
 #include <cstddef>

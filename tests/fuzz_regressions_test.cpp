@@ -1,7 +1,7 @@
 // Runs every seed of tests/fuzz/corpus/<target>/ and every crash input kept in
 // tests/fuzz/regressions/<target>/ through the fuzz targets' own entry points
 // (tests/fuzz/fuzz_entries.h), so that the normal suite, with or without sanitizers,
-// keeps each reader answering garbage with an error or a well-formed result (issue 5).
+// keeps each reader answering garbage with an error or a well-formed result.
 
 #include <algorithm>
 #include <filesystem>

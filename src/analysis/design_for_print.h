@@ -2,7 +2,7 @@
 // A design ready to print (README "Designing a toy"): design_toy, then the base re-meshed
 // so its facets do not stall the toy, then, unless the caller fixed the margin, the design
 // again with a lower margin limit when the printed dome's layer steps would stall it 1° or
-// more short of upright (DESIGN.md, "What the physics says about margins"). Here rather
+// more short of upright (docs/design.md, "What the physics says about margins"). Here rather
 // than in design/ because it needs the flat-spot analysis, which analyses a Design.
 
 #include "core/progress.h"

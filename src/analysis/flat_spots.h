@@ -1,5 +1,5 @@
 #pragma once
-// Flat spots (DESIGN.md, "What the physics says about margins"): a tessellated base is a
+// Flat spots (docs/design.md, "What the physics says about margins"): a tessellated base is a
 // polygon in every meridian, and a base printed dome up in layers of height t is a staircase
 // whose top is a flat of radius √(t/a). The toy rests on any flat that the vertical through
 // its centre of mass meets, so it can stall short of upright by up to about

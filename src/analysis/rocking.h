@@ -1,5 +1,5 @@
 #pragma once
-// Rocking (DESIGN.md, "Checks of the whole toy"): the rigid toy rolling without slipping on
+// Rocking (docs/design.md, "Checks of the whole toy"): the rigid toy rolling without slipping on
 // the floor, in the vertical plane of one azimuth (planar: no spin about the vertical, no
 // precession; friction is taken to be always enough). With h(θ) the support function of the
 // hull about the centre of mass along that plane (θ < 0: the opposite azimuth), the contact

@@ -1,5 +1,5 @@
 #pragma once
-// Tilt in every direction (DESIGN.md, "Checks of the whole toy"). Resting on the floor with
+// Tilt in every direction (docs/design.md, "Checks of the whole toy"). Resting on the floor with
 // body direction n pointing down, the toy's centre of mass C stands at the height
 // h(n) = max over the convex hull H of (p − C)·n: the support function of H about C. The
 // potential energy is m g h(n), so along each meridian n(θ, φ) = (sin θ cos φ, sin θ sin φ,

@@ -1,5 +1,5 @@
 #pragma once
-// Tolerance to print and assembly error (DESIGN.md, "Checks of the whole toy"): a
+// Tolerance to print and assembly error (docs/design.md, "Checks of the whole toy"): a
 // Monte-Carlo over the errors of the printed toy, each sample a perturbed toy whose balance
 // is judged on the paraboloid in closed form (paper §3.1–3.2): it rights itself when its
 // centre of mass is below the righting point 1/(2a) and the rest lean that its sideways

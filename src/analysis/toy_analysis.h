@@ -1,5 +1,5 @@
 #pragma once
-// Will it really rock? (issue 3) The designed toy checked the way the printed one behaves:
+// Will it really rock? The designed toy checked the way the printed one behaves:
 // tilt in every direction on its convex hull, flat spots of the facets and layers, a
 // rocking simulation, and a Monte-Carlo over print and assembly errors.
 

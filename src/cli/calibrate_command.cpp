@@ -17,8 +17,8 @@
 #include "cli/commands.h"
 #include "cli/exit_codes.h"
 #include "cli/terminal.h"
-#include "gcode/measure.h"
 #include "core/atomic_file.h"
+#include "gcode/measure.h"
 #include "verify/calibration.h"
 
 namespace rolypoly::cli {
@@ -103,8 +103,7 @@ void run(const CalibrateArgs& args, CommandContext& context) {
   if (slicing || args.weighed_g.size() > 0) {
     std::error_code ec;
     std::filesystem::create_directories(work, ec);
-    if (Status s = write_file_atomically(work / "cube.stl", verify::cube_stl(cube.side_mm));
-        !s) {
+    if (Status s = write_file_atomically(work / "cube.stl", verify::cube_stl(cube.side_mm)); !s) {
       terminal.error(s.error());
       context.exit_code = kExitOutput;
       return;
@@ -128,7 +127,7 @@ void run(const CalibrateArgs& args, CommandContext& context) {
       const std::string cmd = slice_command(args, cube, d, work / "cube.stl", gcode_path);
       if (std::system(cmd.c_str()) != 0)
         return fail(ErrorCode::kIo, fmt::format("the slicer failed: {}", cmd),
-                    "check that the slicer is installed (SLICERS.md)", kExitFailure);
+                    "check that the slicer is installed (docs/slicers.md)", kExitFailure);
     }
     gcode::ReadOptions options;
     options.filament_diameter_mm = args.filament_diameter_mm;

@@ -1,5 +1,5 @@
 #pragma once
-// Model space is double millimetres, z up (DESIGN.md, "Parts and frame").
+// Model space is double millimetres, z up (docs/design.md, "Parts and frame").
 
 #include <Eigen/Dense>  // Core with cross products (Geometry) and determinants (LU)
 

@@ -1,6 +1,6 @@
 #pragma once
 // Cutting a closed solid by a horizontal plane and capping the cut: how U gets the flat
-// bottom it is glued to the base with (DESIGN.md, "Parts and frame").
+// bottom it is glued to the base with (docs/design.md, "Parts and frame").
 
 #include <vector>
 

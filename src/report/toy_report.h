@@ -1,5 +1,5 @@
 #pragma once
-// report.html: the design and its analysis (issue 3) as one self-contained page (inline
+// report.html: the design and its analysis as one self-contained page (inline
 // CSS, JS and SVG, no network) with a 3D view of the toy coloured by infill density and its
 // centre of mass, the tilt curves, the rocking, the cross-section and the tolerance result,
 // every number with its unit; the plots are also written beside it as SVG files.

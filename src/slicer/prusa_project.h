@@ -5,7 +5,7 @@
 // Metadata/Slic3r_PE_model.config gives each object its settings (the print profile the
 // mass model assumed, and its fill density) and each volume its triangle range, type and
 // fill density. `slic3rpe:Version3mf` is always written: without it PrusaSlicer moves only
-// the first volume by a build transform (../shared/SLICERS.md).
+// the first volume by a build transform (docs/slicers.md).
 //
 // No print, printer or filament config is written when both parts are one filament at flow
 // 1: opening the file keeps the user's presets, and only the per-object settings override them.

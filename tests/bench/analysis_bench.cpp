@@ -1,6 +1,6 @@
-// The full check of issue 3 on a toy designed from bunny_576k.stl: tilt curves at 1° over
-// 360 azimuths, 10 s of rocking, 1000 tolerance samples (figures, never pass/fail).
-// Run: build/tests/rolypoly_bench --benchmark_filter=Analysis
+// The full check of the toy (docs/design.md, "Checks of the whole toy") on a toy designed from
+// bunny_576k.stl: tilt curves at 1° over 360 azimuths, 10 s of rocking, 1000 tolerance samples
+// (figures, never pass/fail). Run: build/tests/rolypoly_bench --benchmark_filter=Analysis
 #include <benchmark/benchmark.h>
 
 #include <filesystem>

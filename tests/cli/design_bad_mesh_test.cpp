@@ -1,5 +1,5 @@
 // The real `rolypoly design` on one small file a defect class of ../shared/meshes
-// (tests/data/bad/, made by make_bad.py; issue 5): a defect that changes the shape to fix
+// (tests/data/bad/, made by make_bad.py): a defect that changes the shape to fix
 // is refused with exit code 4, the file named and each defect counted and placed; a
 // defect that a safe repair removes is repaired, said so with its count, and the design
 // goes on.

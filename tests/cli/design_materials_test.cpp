@@ -40,8 +40,8 @@ test::CommandResult design(const std::string& folder, std::vector<std::string> e
   return test::run_command(argv);
 }
 
-// Issue 16's figures: Spot at 20 mm in PLA alone rights itself in about 82 % of the tolerance
-// Monte-Carlo's printed toys; a copperFill base raises that to at least 95 %.
+// The figures of docs/materials.md: Spot at 20 mm in PLA alone rights itself in about 82 % of the
+// tolerance Monte-Carlo's printed toys; a copperFill base raises that to at least 95 %.
 TEST(DesignMaterials, ACopperFilledBaseMakesTheSmallSpotRobust) {
   test::TempDir dir;
   const test::CommandResult pla = design(dir.file("pla"), {});

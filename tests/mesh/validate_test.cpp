@@ -451,7 +451,8 @@ struct Expected {
   bool nonmanifold_vertex = false, reoriented = false;
 };
 
-// MANIFEST.md: counts after welding by position, self-intersections with exact predicates.
+// tests/data/mesh/README.md: counts after welding by position, self-intersections with exact
+// predicates.
 constexpr Expected kManifest[] = {
     {"spot.stl", 0, 0, 0, 1, true, false},
     {"homer.stl", 0, 0, 0, 1, true, false},

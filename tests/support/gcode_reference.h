@@ -2,7 +2,7 @@
 // The tests' own analysis of a sliced toy's G-code: what each part (U, L) really receives,
 // computed without src/gcode or src/verify, by other code and another method, so that a test
 // can compare verify, postprocess or the print model against a second, independent figure.
-// Tests of issue 11 (verify) and issue 12 (the layer-exact print model) use it.
+// The tests of verify and of the print model use it.
 //
 // Method:
 // - Reading: its own minimal G-code reader (G0/G1, G92, M82/M83, G90/G91, G20/G21; arcs G2/G3

@@ -1,7 +1,7 @@
 // The tests' independent G-code analysis (support/gcode_reference.h) on G-code whose answer is
 // known exactly: two prisms, one turned and shifted, one flipped, printed by a synthetic
 // slicer with walls inset by half a line, infill in one corner, a skirt and a retraction
-// written after the next object's label (the PrusaSlicer trap of docs/SLICERS.md).
+// written after the next object's label (the PrusaSlicer trap of docs/slicers.md).
 
 #include "support/gcode_reference.h"
 
@@ -139,7 +139,7 @@ TEST(GcodeReference, FindsTurnedAndFlippedPartsAndTheirExactMassAndCentreOfMass)
       for (double y = 1.5; y < 7.0; y += 1.0)
         w.extrude_path({{10, y}, {18.5, y}}, false, pa, z, &ea);
       if (z <= 5.0 + 1e-9) {
-        // The retraction that ends a comes after b's label, over a (docs/SLICERS.md).
+        // The retraction that ends a comes after b's label, over a (docs/slicers.md).
         out << "; stop printing object a\n; printing object b\n";
         w.retract();
         w.label("External perimeter");

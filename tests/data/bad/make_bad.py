@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Regenerates the bad-input corpus of tests/data/bad/ (issue 5); bad_input_test.cpp
+"""Regenerates the bad-input corpus of tests/data/bad/; bad_input_test.cpp
 asserts the exact error of each file. Run from this folder: python3 make_bad.py"""
 import io
 import struct
@@ -125,7 +125,7 @@ write("no_moves.gcode", "; only a comment\nM104 S200\n")
 write("truncated_material.json", '{"kind": "material", "name": "PLA", "density_g_cm3": 1.2')
 write("negative_density.json", '{"kind": "material", "name": "PLA", "density_g_cm3": -1.24}')
 
-# One small mesh a defect class of ../shared/meshes (MANIFEST.md), on a 10 mm cube
+# One small mesh per defect class of the test meshes (tests/data/mesh/README.md), on a 10 mm cube
 # (outward triangles) and tetrahedra. bad_input_test.cpp runs `rolypoly design` on each.
 CUBE_V = [(x, y, z) for z in (0, 10) for y in (0, 10) for x in (0, 10)]
 CUBE_F = [(0, 2, 3), (0, 3, 1), (4, 5, 7), (4, 7, 6), (0, 1, 5), (0, 5, 4),
