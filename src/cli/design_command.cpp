@@ -22,7 +22,7 @@
 #include "design/design_toy.h"
 #include "design/gluing_jig.h"
 #include "design/orientation.h"
-#include "design/stance.h"
+#include "design/standing.h"
 #include "design/upper_part.h"
 #include "design/weight_pocket.h"
 #include "mesh/mesh_reader.h"
@@ -341,7 +341,8 @@ Result<Designed> design_from_args(const DesignArgs& a, record::DesignInputs& in,
   in.scale_applied = oriented->scale_applied;
   const Vec3 size = mesh::bounding_box(oriented->mesh).size();
   if (warn) warn_about_size(a, size.maxCoeff(), mm, term);
-  if (Result<design::Stance> st = design::stance(oriented->mesh); warn && st && st->depth_mm < 0) {
+  if (Result<design::Standing> st = design::standing(oriented->mesh);
+      warn && st && st->depth_mm < 0) {
     // At the size designed: the cut that makes the footprint depends on it.
     mesh::TriangleMesh in_mm = valid->mesh;
     for (Vec3& v : in_mm.vertices) v *= oriented->scale_applied;

@@ -1,7 +1,7 @@
 #pragma once
-// Whether the model stands on its own the way --up turns it (README "Designing a toy"): a figure on its
-// nose or its side usually would tip over on its own, its centre of mass outside what it
-// stands on. U is glued on L, so this does not stop a design; it points at a wrong --up.
+// Whether the model stands on its own the way --up turns it (README "Designing a toy"): a figure on
+// its nose or its side usually would tip over on its own, its centre of mass outside what it stands
+// on. U is glued on L, so this does not stop a design; it points at a wrong --up.
 
 #include <optional>
 
