@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "core/vec.h"
-#include "topology.h"
 #include "mesh/triangle_mesh.h"
+#include "topology.h"
 
 namespace rolypoly::mesh {
 

@@ -8,8 +8,8 @@
 #include <numeric>
 
 #include "clean_triangles.h"
-#include "orient.h"
 #include "mesh/self_intersections.h"
+#include "orient.h"
 #include "topology.h"
 #include "weld.h"
 

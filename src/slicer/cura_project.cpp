@@ -6,8 +6,8 @@
 #include <iterator>
 
 #include "slicer/slicer_settings.h"
-#include "xml_text.h"
 #include "threemf/zip_archive.h"
+#include "xml_text.h"
 
 namespace rolypoly::slicer {
 namespace {
