@@ -4,6 +4,8 @@
 
 #include <fmt/core.h>
 
+#include "design/stance.h"
+
 namespace rolypoly::analysis {
 
 Verdict toy_verdict(const design::ToyCheck& check, const ToyAnalysis& analysis,
@@ -12,9 +14,15 @@ Verdict toy_verdict(const design::ToyCheck& check, const ToyAnalysis& analysis,
   Verdict v;
   v.min_success = min_success;
   v.success_share = analysis.tolerance.all.probability;
-  if (!check.rights_itself()) {
+  // The same classification as the printed toy's verdict (design/stance.h), then what only
+  // the analysis knows: the tilt curves and the simulated prints.
+  const design::Stance stance = design::stance_of(check);
+  if (stance == design::Stance::kFalls) {
     v.kind = VerdictKind::kFalls;
     v.headline = std::string("Does not right itself (") + design::to_string(check.balance) + ")";
+  } else if (stance == design::Stance::kLeans) {
+    v.kind = VerdictKind::kRestsTilted;
+    v.headline = fmt::format("Rights itself but leans: rests {:.1f}° off upright", check.lean_deg);
   } else if (!analysis.tilt.upright) {
     v.kind = VerdictKind::kRestsTilted;
     v.headline = fmt::format("Rights itself only in theory: rests tilted {:.1f}°",
