@@ -21,6 +21,16 @@ std::string layer_text(const Job& job, std::int64_t index) {
                      job.layers[static_cast<std::size_t>(layer)].z_mm);
 }
 
+// The session's totals take each connection's counters before the connection goes.
+void add_counters(Protocol::Counters& totals, const Protocol::Counters& c) {
+  totals.lines_sent += c.lines_sent;
+  totals.bytes_sent += c.bytes_sent;
+  totals.resends += c.resends;
+  totals.stale_resends_ignored += c.stale_resends_ignored;
+  totals.probes += c.probes;
+  totals.resyncs += c.resyncs;
+}
+
 }  // namespace
 
 PrintSession::PrintSession(Job original, PrintOptions options)
@@ -174,15 +184,7 @@ Status PrintSession::run(const SessionHooks& hooks) {
     }
     s = reconnect(hooks, s.error());
   }
-  if (protocol_) {
-    const auto& c = protocol_->counters();
-    totals_.lines_sent += c.lines_sent;
-    totals_.bytes_sent += c.bytes_sent;
-    totals_.resends += c.resends;
-    totals_.stale_resends_ignored += c.stale_resends_ignored;
-    totals_.probes += c.probes;
-    totals_.resyncs += c.resyncs;
-  }
+  if (protocol_) add_counters(totals_, protocol_->counters());
   write_journal(true);
   if (journal_) {
     if (s.ok()) {
@@ -239,13 +241,7 @@ Status PrintSession::stream(const SessionHooks& hooks) {
 
 Status PrintSession::reconnect(const SessionHooks& hooks, const Error& why) {
   const std::int64_t first = original_acked();
-  const auto& c = protocol_->counters();
-  totals_.lines_sent += c.lines_sent;
-  totals_.bytes_sent += c.bytes_sent;
-  totals_.resends += c.resends;
-  totals_.stale_resends_ignored += c.stale_resends_ignored;
-  totals_.probes += c.probes;
-  totals_.resyncs += c.resyncs;
+  add_counters(totals_, protocol_->counters());
   write_journal(true);
   streamer_.reset();
   protocol_.reset();

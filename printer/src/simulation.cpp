@@ -101,6 +101,24 @@ SimResult simulate(const EmulatorConfig& ec, const ProtocolConfig& pc,
   return r;
 }
 
+namespace {
+
+// Why executed command i is not job line j.
+std::string mismatch(const std::vector<std::string>& executed, std::size_t i,
+                     const std::vector<std::string>& job, std::size_t j) {
+  return fmt::format("executed command {} '{}' where the job has '{}' (job line {})", i,
+                     executed[i], j < job.size() ? job[j] : "(end)", j);
+}
+
+// The end of a comparison that matched job lines up to j: all of them, or why not.
+bool ran_whole_job(std::size_t j, const std::vector<std::string>& job, std::string& why) {
+  if (j == job.size()) return true;
+  why = fmt::format("only {} of {} job lines executed", j, job.size());
+  return false;
+}
+
+}  // namespace
+
 // Host M105s (polls, probes) are not job lines; job M105s are. Remove host ones by
 // matching the job in order.
 bool executes_exactly(const std::vector<std::string>& executed, const std::vector<std::string>& job,
@@ -110,16 +128,11 @@ bool executes_exactly(const std::vector<std::string>& executed, const std::vecto
     if (j < job.size() && executed[i] == job[j]) {
       ++j;
     } else if (executed[i] != "M105") {
-      why = fmt::format("executed command {} '{}' where the job has '{}' (job line {})", i,
-                        executed[i], j < job.size() ? job[j] : "(end)", j);
+      why = mismatch(executed, i, job, j);
       return false;
     }
   }
-  if (j != job.size()) {
-    why = fmt::format("only {} of {} job lines executed", j, job.size());
-    return false;
-  }
-  return true;
+  return ran_whole_job(j, job, why);
 }
 
 bool executes_in_order(const std::vector<std::string>& executed,
@@ -148,15 +161,10 @@ bool executes_in_order(const std::vector<std::string>& executed,
       j = k;
       continue;
     }
-    why = fmt::format("executed command {} '{}' where the job has '{}' (job line {})", i,
-                      executed[i], j < job.size() ? job[j] : "(end)", j);
+    why = mismatch(executed, i, job, j);
     return false;
   }
-  if (j != job.size()) {
-    why = fmt::format("only {} of {} job lines executed", j, job.size());
-    return false;
-  }
-  return true;
+  return ran_whole_job(j, job, why);
 }
 
 }  // namespace rolypoly::printer

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <regex>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -39,13 +40,32 @@ std::string scaled_spot(const test::TempDir& dir, double factor, const std::stri
   return path;
 }
 
+// The real `rolypoly design` on `mesh` standing as Spot stands on its feet (--up +y), into
+// `out`, with `options`.
+test::CommandResult design_upright(const std::string& mesh, const std::string& out,
+                                   const std::vector<std::string>& options,
+                                   const std::vector<std::string>& env = {}) {
+  std::vector<std::string> argv{kCli, "design", mesh, "--up", "+y", "-o", out};
+  argv.insert(argv.end(), options.begin(), options.end());
+  return test::run_command(argv, env);
+}
+
+// Spot designed quietly at `height_mm`, accepting any share of simulated prints that right
+// themselves: for the tests of the files and the options, not of the verdict.
+test::CommandResult design_spot_any_share(const std::string& height_mm, const std::string& out,
+                                          const std::vector<std::string>& options = {},
+                                          const std::vector<std::string>& env = {}) {
+  std::vector<std::string> all{"--height", height_mm, "-q", "--min-success", "0"};
+  all.insert(all.end(), options.begin(), options.end());
+  return design_upright(kSpot, out, all, env);
+}
+
 // Item 1: the printer's build volume. 400 mm does not fit a Prusa MK3S (210 mm high): exit 5
 // before any design work, with the largest --height that fits; that height designs a toy
 // whose parts, placed as design.json says, lie inside the bed and under the printer's height.
 TEST(DesignMaker, AToyTooTallForThePrinterFailsWithTheLargestHeightThatFits) {
   test::TempDir dir;
-  const test::CommandResult big = test::run_command(
-      {kCli, "design", kSpot, "--up", "+y", "--height", "400", "-o", dir.file("big"), "-q"});
+  const test::CommandResult big = design_upright(kSpot, dir.file("big"), {"--height", "400", "-q"});
   EXPECT_EQ(big.exit_code, 5) << big.err;
   EXPECT_NE(big.err.find("does not fit the printer"), std::string::npos) << big.err;
   EXPECT_NE(big.err.find("210 mm"), std::string::npos) << big.err;
@@ -59,9 +79,7 @@ TEST(DesignMaker, AToyTooTallForThePrinterFailsWithTheLargestHeightThatFits) {
   EXPECT_LT(height, 215);
 
   const std::string out = dir.file("fits");
-  const test::CommandResult fits =
-      test::run_command({kCli, "design", kSpot, "--up", "+y", "--height", std::to_string(height),
-                         "-o", out, "-q", "--min-success", "0"});
+  const test::CommandResult fits = design_spot_any_share(std::to_string(height), out);
   ASSERT_EQ(fits.exit_code, 0) << fits.err;
   const nlohmann::json d = read_json(out + "/design.json");
   const double bed_x = d["plate"]["bed_mm"][0], bed_y = d["plate"]["bed_mm"][1];
@@ -90,8 +108,7 @@ TEST(DesignMaker, AToyTooTallForThePrinterFailsWithTheLargestHeightThatFits) {
 TEST(DesignMaker, AFileInMicrometresIsCaughtAtOnceAndTheUnitsAreNamed) {
   test::TempDir dir;
   const std::string um = scaled_spot(dir, 50000.0, "spot_um.stl");
-  const test::CommandResult r =
-      test::run_command({kCli, "design", um, "--up", "+y", "-o", dir.file("o"), "-q"});
+  const test::CommandResult r = design_upright(um, dir.file("o"), {"-q"});
   EXPECT_EQ(r.exit_code, 5) << r.err;
   EXPECT_TRUE(std::regex_search(r.err, std::regex("--units um makes it 8[56] mm"))) << r.err;
 }
@@ -105,8 +122,7 @@ TEST(DesignMaker, WorkIsBoundedBeforeItStarts) {
   std::ofstream(dir.file("huge.json")) << R"({"kind": "printer", "name": "huge", "bed_x_mm": 20000,
     "bed_y_mm": 20000, "max_height_mm": 20000, "nozzle_mm": 0.4})";
   const test::CommandResult r =
-      test::run_command({kCli, "design", big, "--up", "+y", "--printer", dir.file("huge.json"),
-                         "-o", dir.file("o"), "-q"});
+      design_upright(big, dir.file("o"), {"--printer", dir.file("huge.json"), "-q"});
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_NE(r.err.find("lattice would have"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("limits"), std::string::npos) << r.err;
@@ -118,8 +134,7 @@ TEST(DesignMaker, WorkIsBoundedBeforeItStarts) {
 TEST(DesignMaker, ATinyModelIsNotBlamedOnAnOptionTheUserDidNotGive) {
   test::TempDir dir;
   const std::string tiny = scaled_spot(dir, 0.05, "spot_tiny.stl");
-  const test::CommandResult r =
-      test::run_command({kCli, "design", tiny, "--up", "+y", "-o", dir.file("o"), "-q"});
+  const test::CommandResult r = design_upright(tiny, dir.file("o"), {"-q"});
   EXPECT_NE(r.exit_code, 0);
   EXPECT_EQ(r.err.find("--cut-height"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("--units"), std::string::npos) << r.err;
@@ -131,8 +146,7 @@ TEST(DesignMaker, ATinyModelIsNotBlamedOnAnOptionTheUserDidNotGive) {
 TEST(DesignMaker, ADesignBelowTheSuccessShareExitsFiveAndWritesNothingPrintable) {
   test::TempDir dir;
   const std::string out = dir.file("small");
-  const test::CommandResult r =
-      test::run_command({kCli, "design", kSpot, "--up", "+y", "--height", "10", "-o", out});
+  const test::CommandResult r = design_upright(kSpot, out, {"--height", "10"});
   ASSERT_EQ(r.exit_code, 5) << r.err << r.out;
   EXPECT_NE(r.err.find("hint:"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("verdict       "), std::string::npos) << r.out;
@@ -148,9 +162,7 @@ TEST(DesignMaker, ADesignBelowTheSuccessShareExitsFiveAndWritesNothingPrintable)
   EXPECT_LT(d["result"]["success_share"].get<double>(), 0.95);
 
   // Accepting any share, the same design passes and is printable.
-  const test::CommandResult any =
-      test::run_command({kCli, "design", kSpot, "--up", "+y", "--height", "10", "-o", out, "-q",
-                         "--min-success", "0"});
+  const test::CommandResult any = design_spot_any_share("10", out);
   if (read_json(out + "/design.json")["result"]["balance_rights_itself"] == true) {
     EXPECT_EQ(any.exit_code, 0) << any.err;
     EXPECT_TRUE(fs::exists(out + "/toy.3mf"));
@@ -162,17 +174,11 @@ TEST(DesignMaker, ADesignBelowTheSuccessShareExitsFiveAndWritesNothingPrintable)
 TEST(DesignMaker, ARedesignRemovesTheOldDesignsFilesAndOnlyThose) {
   test::TempDir dir;
   const std::string out = dir.file("toy");
-  ASSERT_EQ(test::run_command({kCli, "design", kSpot, "--up", "+y", "--height", "60", "-o", out,
-                               "-q", "--min-success", "0"})
-                .exit_code,
-            0);
+  ASSERT_EQ(design_spot_any_share("60", out).exit_code, 0);
   std::ofstream(out + "/my_notes.txt") << "mine\n";
   std::ofstream(out + "/regions/mine.stl") << "solid mine\nendsolid mine\n";
   const nlohmann::json first = read_json(out + "/design.json");
-  ASSERT_EQ(test::run_command({kCli, "design", kSpot, "--up", "+y", "--height", "45", "-o", out,
-                               "-q", "--min-success", "0", "--min-infill", "25"})
-                .exit_code,
-            0);
+  ASSERT_EQ(design_spot_any_share("45", out, {"--min-infill", "25"}).exit_code, 0);
   const nlohmann::json second = read_json(out + "/design.json");
   std::set<std::string> now;
   for (const auto& f : second["files"]) now.insert(f.get<std::string>());
@@ -193,8 +199,7 @@ TEST(DesignMaker, ARedesignRemovesTheOldDesignsFilesAndOnlyThose) {
 TEST(DesignMaker, AnUnknownSlicerIsRefusedBeforeAnyWork) {
   test::TempDir dir;
   const test::CommandResult r =
-      test::run_command({kCli, "design", kSpot, "--up", "+y", "--height", "60", "--slicer",
-                         "simplify3d", "-o", dir.file("o")});
+      design_upright(kSpot, dir.file("o"), {"--height", "60", "--slicer", "simplify3d"});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("simplify3d"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir.file("o")));
@@ -245,9 +250,7 @@ TEST(DesignMaker, AModelOnItsSideIsToldAndTheLikelyUpAxisNamed) {
                          "--min-success", "0"});
   EXPECT_NE(side.err.find("would tip over on its own"), std::string::npos) << side.err;
   EXPECT_NE(side.err.find("--up +y stands it up"), std::string::npos) << side.err;
-  const test::CommandResult feet =
-      test::run_command({kCli, "design", kSpot, "--up", "+y", "--height", "40", "-o",
-                         dir.file("feet"), "-q", "--min-success", "0"});
+  const test::CommandResult feet = design_spot_any_share("40", dir.file("feet"));
   EXPECT_EQ(feet.err.find("tip over"), std::string::npos) << feet.err;
 }
 
@@ -258,23 +261,17 @@ TEST(DesignMaker, TheConfigFileSetsDefaultsAndTheCommandLineWins) {
   const std::string config = dir.file("config.json");
   std::ofstream(config) << R"({"printer": "prusa_mini", "material": "petg"})";
   const std::string env = "ROLYPOLY_CONFIG=" + config;
-  const test::CommandResult r =
-      test::run_command({kCli, "design", kSpot, "--up", "+y", "--height", "40", "-o", dir.file("a"),
-                         "-q", "--min-success", "0"},
-                        {env});
+  const test::CommandResult r = design_spot_any_share("40", dir.file("a"), {}, {env});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json a = read_json(dir.file("a") + "/design.json");
   EXPECT_EQ(a["settings"]["printer"]["id"], "prusa_mini");
   EXPECT_EQ(a["settings"]["material"]["id"], "petg");
   const test::CommandResult given =
-      test::run_command({kCli, "design", kSpot, "--up", "+y", "--height", "40", "-o", dir.file("b"),
-                         "-q", "--min-success", "0", "--printer", "prusa_mk3s"},
-                        {env});
+      design_spot_any_share("40", dir.file("b"), {"--printer", "prusa_mk3s"}, {env});
   ASSERT_EQ(given.exit_code, 0) << given.err;
   EXPECT_EQ(read_json(dir.file("b") + "/design.json")["settings"]["printer"]["id"], "prusa_mk3s");
   std::ofstream(config) << R"({"printr": "prusa_mini"})";
-  const test::CommandResult bad = test::run_command(
-      {kCli, "design", kSpot, "--up", "+y", "--height", "40", "-o", dir.file("c")}, {env});
+  const test::CommandResult bad = design_upright(kSpot, dir.file("c"), {"--height", "40"}, {env});
   EXPECT_EQ(bad.exit_code, 3) << bad.err;
   EXPECT_NE(bad.err.find(config), std::string::npos) << bad.err;
   EXPECT_NE(bad.err.find("printr"), std::string::npos) << bad.err;
@@ -283,8 +280,7 @@ TEST(DesignMaker, TheConfigFileSetsDefaultsAndTheCommandLineWins) {
 // Item 7: the summary leads with what a maker needs; the physics is behind --verbose.
 TEST(DesignMaker, TheSummaryLeadsWithHeightPartsAndFilament) {
   test::TempDir dir;
-  const test::CommandResult r = test::run_command(
-      {kCli, "design", kSpot, "--up", "+y", "--height", "60", "-o", dir.file("o"), "-q"});
+  const test::CommandResult r = design_upright(kSpot, dir.file("o"), {"--height", "60", "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("mm tall"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("print U       upper.stl standing on its flat cut face"), std::string::npos);
@@ -303,8 +299,8 @@ TEST(DesignMaker, TheSummaryLeadsWithHeightPartsAndFilament) {
   const double l = std::stod(m[1]);
   EXPECT_NEAR(u + l, d["result"]["mass"]["mass_g"].get<double>(), 0.15);
 
-  const test::CommandResult v = test::run_command({kCli, "design", kSpot, "--up", "+y", "--height",
-                                                   "60", "-o", dir.file("v"), "-q", "--verbose"});
+  const test::CommandResult v =
+      design_upright(kSpot, dir.file("v"), {"--height", "60", "-q", "--verbose"});
   EXPECT_NE(v.out.find("P = "), std::string::npos) << v.out;
   EXPECT_NE(v.out.find("barrier"), std::string::npos) << v.out;
 }
@@ -314,10 +310,7 @@ TEST(DesignMaker, TheSummaryLeadsWithHeightPartsAndFilament) {
 TEST(DesignMaker, A3mfWithModifiersIsReadAsItsModelPartsOnly) {
   test::TempDir dir;
   const std::string first = dir.file("first");
-  ASSERT_EQ(test::run_command({kCli, "design", kSpot, "--up", "+y", "--height", "40", "-o", first,
-                               "-q", "--min-success", "0"})
-                .exit_code,
-            0);
+  ASSERT_EQ(design_spot_any_share("40", first).exit_code, 0);
   const nlohmann::json d = read_json(first + "/design.json");
   const std::size_t modifiers = d["plate"]["objects"][0]["modifiers"].size();
   ASSERT_GT(modifiers, 0u);

@@ -139,44 +139,18 @@ PartVolumes part_volumes(const fs::path& gcode, const Plate& plate, bool cura) {
           gcode::model_sum(r->by_region[1]).volume.zeroth};
 }
 
-std::optional<fs::path> slice(SlicerKind kind, const Plate& plate, const test::TempDir& dir,
-                              const std::string& name) {
-  const fs::path gcode = dir.file(name + ".gcode");
-  SliceJob job;
-  if (kind == SlicerKind::kPrusaSlicer) {
-    write_text(dir.file(name + ".3mf"), *prusa_project_bytes(plate));
-    job = prusa_slicer_job(plate, {dir.file(name + ".3mf"), gcode, std::nullopt, "prusa-slicer"});
-  } else {
-    CuraJobOptions o;
-    o.work_dir = dir.file(name);
-    o.output_gcode = gcode;
-    fs::create_directories(o.work_dir);
-    job = *cura_engine_job(plate, o);
-    for (const StlInput& in : job.inputs)
-      EXPECT_TRUE(mesh::write_stl(in.mesh, o.work_dir / in.file_name).ok());
-  }
-  std::vector<std::string> argv{job.program};
-  argv.insert(argv.end(), job.args.begin(), job.args.end());
-  std::vector<std::string> env;
-  for (const auto& [k, v] : job.env) env.push_back(k + "=" + v);
-  const test::CommandResult r = test::run_command(argv, env);
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  if (r.exit_code != 0) return std::nullopt;
-  return gcode;
-}
-
 // Each slicer once with PLA for both parts and once with a copperFill base.
 class PartMaterialsSlicers : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new test::TempDir;
     if (have_program("prusa-slicer")) {
-      prusa_one_ = slice(SlicerKind::kPrusaSlicer, plate_with(pla(), pla()), *dir_, "p1");
-      prusa_two_ = slice(SlicerKind::kPrusaSlicer, plate_with(pla(), copper()), *dir_, "p2");
+      prusa_one_ = slice_plate(SlicerKind::kPrusaSlicer, plate_with(pla(), pla()), *dir_, "p1");
+      prusa_two_ = slice_plate(SlicerKind::kPrusaSlicer, plate_with(pla(), copper()), *dir_, "p2");
     }
     if (have_program("CuraEngine")) {
-      cura_one_ = slice(SlicerKind::kCuraEngine, plate_with(pla(), pla()), *dir_, "c1");
-      cura_two_ = slice(SlicerKind::kCuraEngine, plate_with(pla(), copper()), *dir_, "c2");
+      cura_one_ = slice_plate(SlicerKind::kCuraEngine, plate_with(pla(), pla()), *dir_, "c1");
+      cura_two_ = slice_plate(SlicerKind::kCuraEngine, plate_with(pla(), copper()), *dir_, "c2");
     }
   }
   static void TearDownTestSuite() { delete dir_; }

@@ -151,33 +151,6 @@ void check_regions(const std::vector<RegionFigures>& all) {
 
 const fs::path kProfiles = fs::path(ROLYPOLY_SOURCE_DIR) / "profiles";
 
-// Slices the plate with the real slicer through our own job builders; the G-code path.
-std::optional<fs::path> slice_plate(SlicerKind kind, const Plate& plate, const test::TempDir& dir,
-                                    const std::string& name) {
-  const fs::path gcode = dir.file(name + ".gcode");
-  SliceJob job;
-  if (kind == SlicerKind::kPrusaSlicer) {
-    write_text(dir.file(name + ".3mf"), *prusa_project_bytes(plate));
-    job = prusa_slicer_job(plate, {dir.file(name + ".3mf"), gcode, std::nullopt, "prusa-slicer"});
-  } else {
-    CuraJobOptions o;
-    o.work_dir = dir.file(name);
-    o.output_gcode = gcode;
-    fs::create_directories(o.work_dir);
-    job = *cura_engine_job(plate, o);
-    for (const StlInput& in : job.inputs)
-      EXPECT_TRUE(mesh::write_stl(in.mesh, o.work_dir / in.file_name).ok());
-  }
-  std::vector<std::string> argv{job.program};
-  argv.insert(argv.end(), job.args.begin(), job.args.end());
-  std::vector<std::string> env;
-  for (const auto& [k, v] : job.env) env.push_back(k + "=" + v);
-  const test::CommandResult r = test::run_command(argv, env);
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  if (r.exit_code != 0) return std::nullopt;
-  return gcode;
-}
-
 // The real volume fraction a slicer's sparse infill has at a nominal density: a 20 mm
 // cube sliced with the design's print profile, its sparse infill over the volume inside
 // its shell (walls, top and bottom skins). A one-cube calibration, as `rolypoly calibrate`
