@@ -118,7 +118,6 @@ rolypoly_library(rolypoly_gcode TOPICS gcode
   DEPENDS rolypoly_mass
   PRIVATE_DEPENDS FastFloat::fast_float)
 rolypoly_library(rolypoly_slicer TOPICS slicer
-  PRIVATE_HEADERS slicer/xml_text.h
   DEPENDS rolypoly_record rolypoly_mesh)
 rolypoly_library(rolypoly_verify TOPICS verify
   DEPENDS rolypoly_gcode rolypoly_record rolypoly_slicer)

@@ -6,34 +6,16 @@
 #include <iterator>
 
 #include "slicer/slicer_settings.h"
-#include "threemf/zip_archive.h"
-#include "xml_text.h"
+#include "threemf/package_writer.h"
 
 namespace rolypoly::slicer {
 namespace {
-
-using detail::xml_escaped;
 
 struct CuraObject {
   std::string name;
   mesh::TriangleMesh mesh;
   Settings settings;
 };
-
-Status check_mesh(const mesh::TriangleMesh& m, std::string_view name) {
-  if (m.empty())
-    return make_error(ErrorCode::kInvalidArgument, fmt::format("object {} has no triangles", name));
-  for (const Vec3& p : m.vertices)
-    if (!p.allFinite())
-      return make_error(ErrorCode::kInvalidArgument,
-                        fmt::format("a vertex of {} is not finite", name));
-  for (const mesh::Triangle& t : m.triangles)
-    for (std::uint32_t i : t)
-      if (i >= m.vertices.size())
-        return make_error(ErrorCode::kInvalidArgument,
-                          fmt::format("a triangle of {} indexes past its vertices", name));
-  return ok_status();
-}
 
 Result<std::vector<CuraObject>> cura_objects(const Plate& plate) {
   std::vector<CuraObject> objects;
@@ -63,29 +45,27 @@ Result<std::vector<CuraObject>> cura_objects(const Plate& plate) {
 }
 
 // Cura keeps temperature and density per extruder, not per mesh: the file says which filament
-// each part needs (a comment, and rolypoly:material metadata a reader can show).
-std::string xml_material_note(const Plate& plate) {
-  if (!plate.carries_materials()) return "";
-  std::string out;
+// each part needs (rolypoly:material metadata a reader can show, and a comment).
+void add_material_note(const Plate& plate, threemf::Model& model) {
+  if (!plate.carries_materials()) return;
   for (const PlateObject& o : plate.objects) {
     if (!o.material) continue;
     const print_model::Material& m = *o.material;
-    const std::string text = fmt::format(
-        "{}: {} ({} g/cm³, flow {} %{}{})", o.name, m.name, number_text(m.density_g_cm3),
-        number_text(std::round(1e4 * 100 * m.extrusion_multiplier) / 1e4),
-        m.nozzle_temperature_c > 0
-            ? fmt::format(", nozzle {} °C", number_text(m.nozzle_temperature_c))
-            : "",
-        m.abrasive ? ", abrasive: hardened nozzle" : "");
-    out += " <metadata name=\"rolypoly:material_" + xml_escaped(o.name) + "\">" +
-           xml_escaped(text) + "</metadata>\n";
+    model.metadata.push_back(
+        {"rolypoly:material_" + o.name,
+         fmt::format("{}: {} ({} g/cm³, flow {} %{}{})", o.name, m.name,
+                     number_text(m.density_g_cm3),
+                     number_text(std::round(1e4 * 100 * m.extrusion_multiplier) / 1e4),
+                     m.nozzle_temperature_c > 0
+                         ? fmt::format(", nozzle {} °C", number_text(m.nozzle_temperature_c))
+                         : "",
+                     m.abrasive ? ", abrasive: hardened nozzle" : "")});
   }
   if (plate.parts_differ_in_material())
-    out +=
-        " <!-- The parts use different filaments. Cura sets the flow per object (material_flow, "
+    model.comment =
+        "The parts use different filaments. Cura sets the flow per object (material_flow, "
         "below) but temperature and density per extruder: print each part on its own with its "
-        "filament loaded and its temperature set (see the rolypoly:material_* entries). -->\n";
-  return out;
+        "filament loaded and its temperature set (see the rolypoly:material_* entries).";
 }
 
 }  // namespace
@@ -113,44 +93,23 @@ Result<std::string> cura_model_xml(const Plate& plate) {
     return make_error(ErrorCode::kInvalidArgument, "a 3MF file needs at least one object");
   Result<std::vector<CuraObject>> objects = cura_objects(plate);
   if (!objects) return objects.error();
-  std::string out;
-  auto it = std::back_inserter(out);
-  fmt::format_to(it, R"(<?xml version="1.0" encoding="UTF-8"?>
-<model unit="millimeter" xml:lang="en-US" xmlns="http://schemas.microsoft.com/3dmanufacturing/core/2015/02" xmlns:cura="http://software.ultimaker.com/xml/cura/3mf/2015/10">
- <metadata name="Application">rolypoly {}</metadata>
- <metadata name="rolypoly:layer_height_mm">{}</metadata>
-{} <resources>
-)",
-                 ROLYPOLY_VERSION, number_text(plate.print.layer_height_mm),
-                 xml_material_note(plate));
-  for (std::size_t i = 0; i < objects->size(); ++i) {
-    const CuraObject& o = (*objects)[i];
-    if (Status s = check_mesh(o.mesh, o.name); !s) return s.error();
-    fmt::format_to(it, "  <object id=\"{}\" name=\"{}\" type=\"model\">\n   <metadatagroup>\n",
-                   i + 1, xml_escaped(o.name));
-    for (const auto& [key, value] : o.settings)
-      fmt::format_to(
-          it, "    <metadata name=\"cura:{}\" preserve=\"true\" type=\"xs:string\">{}</metadata>\n",
-          xml_escaped(key), xml_escaped(value));
-    out += "   </metadatagroup>\n   <mesh>\n    <vertices>\n";
-    detail::append_vertices(out, o.mesh);
-    out += "    </vertices>\n    <triangles>\n";
-    detail::append_triangles(out, o.mesh, 0);
-    out += "    </triangles>\n   </mesh>\n  </object>\n";
+  threemf::Model model;
+  model.namespaces = {{"cura", "http://software.ultimaker.com/xml/cura/3mf/2015/10"}};
+  model.metadata = {{"rolypoly:layer_height_mm", number_text(plate.print.layer_height_mm)}};
+  add_material_note(plate, model);
+  for (const CuraObject& o : *objects) {
+    threemf::ModelObject object{o.name, {{o.name, &o.mesh}}, {}};
+    for (const auto& [key, value] : o.settings) object.metadata.push_back({"cura:" + key, value});
+    model.objects.push_back(std::move(object));
   }
-  out += " </resources>\n <build>\n";
-  for (std::size_t i = 0; i < objects->size(); ++i)
-    fmt::format_to(it, "  <item objectid=\"{}\" transform=\"1 0 0 0 1 0 0 0 1 0 0 0\"/>\n", i + 1);
-  out += " </build>\n</model>\n";
-  return out;
+  model.item_identity_transform = true;
+  return threemf::model_part_xml(model);
 }
 
 Result<std::string> cura_project_bytes(const Plate& plate) {
   Result<std::string> model = cura_model_xml(plate);
   if (!model) return model.error();
-  return threemf::build_zip({{"[Content_Types].xml", std::string(detail::kContentTypesXml)},
-                             {"_rels/.rels", std::string(detail::kRelationshipsXml)},
-                             {"3D/3dmodel.model", std::move(*model)}});
+  return threemf::package_bytes(std::move(*model));
 }
 
 }  // namespace rolypoly::slicer

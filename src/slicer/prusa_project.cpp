@@ -8,13 +8,13 @@
 #include <vector>
 
 #include "slicer/slicer_settings.h"
-#include "threemf/zip_archive.h"
-#include "xml_text.h"
+#include "threemf/package_writer.h"
+#include "threemf/xml_escape.h"
 
 namespace rolypoly::slicer {
 namespace {
 
-using detail::xml_escaped;
+using threemf::xml_escaped;
 
 // One volume of an object: its mesh and its place in the object's triangle list.
 struct VolumeRef {
@@ -31,62 +31,25 @@ std::vector<VolumeRef> volumes_of(const PlateObject& o) {
   return v;
 }
 
-Status check_object(const PlateObject& o, std::size_t index) {
-  if (o.mesh.empty())
-    return make_error(ErrorCode::kInvalidArgument,
-                      fmt::format("object {} ({}) has no triangles", index + 1, o.name));
-  for (const VolumeRef& v : volumes_of(o)) {
-    for (const Vec3& p : v.mesh->vertices)
-      if (!p.allFinite())
-        return make_error(ErrorCode::kInvalidArgument,
-                          fmt::format("a vertex of {} in object {} is not finite", v.name, o.name));
-    for (const mesh::Triangle& t : v.mesh->triangles)
-      for (std::uint32_t i : t)
-        if (i >= v.mesh->vertices.size())
-          return make_error(ErrorCode::kInvalidArgument,
-                            fmt::format("a triangle of {} in object {} indexes past its vertices",
-                                        v.name, o.name));
+// The plate as 3MF objects, each holding its part and its modifiers (volumes_of).
+threemf::Model prusa_model(const Plate& plate) {
+  threemf::Model model;
+  model.namespaces = {{"slic3rpe", "http://schemas.slic3r.org/3mf/2017/06"}};
+  model.metadata = {{"slic3rpe:Version3mf", "1"}};
+  for (const PlateObject& o : plate.objects) {
+    threemf::ModelObject object{o.name, {}, {}};
+    for (const VolumeRef& v : volumes_of(o)) object.volumes.push_back({v.name, v.mesh});
+    model.objects.push_back(std::move(object));
   }
-  return ok_status();
+  model.item_identity_transform = true;
+  model.item_printable = true;
+  return model;
 }
 
 }  // namespace
 
 Result<std::string> prusa_model_xml(const Plate& plate) {
-  if (plate.objects.empty())
-    return make_error(ErrorCode::kInvalidArgument, "a 3MF file needs at least one object");
-  std::string out;
-  auto it = std::back_inserter(out);
-  fmt::format_to(it, R"(<?xml version="1.0" encoding="UTF-8"?>
-<model unit="millimeter" xml:lang="en-US" xmlns="http://schemas.microsoft.com/3dmanufacturing/core/2015/02" xmlns:slic3rpe="http://schemas.slic3r.org/3mf/2017/06">
- <metadata name="slic3rpe:Version3mf">1</metadata>
- <metadata name="Application">rolypoly {}</metadata>
- <resources>
-)",
-                 ROLYPOLY_VERSION);
-  for (std::size_t i = 0; i < plate.objects.size(); ++i) {
-    const PlateObject& o = plate.objects[i];
-    if (Status s = check_object(o, i); !s) return s.error();
-    fmt::format_to(it,
-                   "  <object id=\"{}\" name=\"{}\" type=\"model\">\n   <mesh>\n    <vertices>\n",
-                   i + 1, xml_escaped(o.name));
-    const std::vector<VolumeRef> volumes = volumes_of(o);
-    for (const VolumeRef& v : volumes) detail::append_vertices(out, *v.mesh);
-    out += "    </vertices>\n    <triangles>\n";
-    std::size_t first_vertex = 0;
-    for (const VolumeRef& v : volumes) {
-      detail::append_triangles(out, *v.mesh, first_vertex);
-      first_vertex += v.mesh->vertices.size();
-    }
-    out += "    </triangles>\n   </mesh>\n  </object>\n";
-  }
-  out += " </resources>\n <build>\n";
-  for (std::size_t i = 0; i < plate.objects.size(); ++i)
-    fmt::format_to(
-        it, "  <item objectid=\"{}\" transform=\"1 0 0 0 1 0 0 0 1 0 0 0\" printable=\"1\"/>\n",
-        i + 1);
-  out += " </build>\n</model>\n";
-  return out;
+  return threemf::model_part_xml(prusa_model(plate));
 }
 
 Result<std::string> prusa_config_xml(const Plate& plate) {
@@ -222,14 +185,10 @@ Result<std::string> prusa_project_bytes(const Plate& plate) {
   if (!model) return model.error();
   Result<std::string> config = prusa_config_xml(plate);
   if (!config) return config.error();
-  std::vector<threemf::ZipEntry> entries{
-      {"[Content_Types].xml", std::string(detail::kContentTypesXml)},
-      {"_rels/.rels", std::string(detail::kRelationshipsXml)},
-      {"3D/3dmodel.model", std::move(*model)},
-      {"Metadata/Slic3r_PE_model.config", std::move(*config)}};
+  std::vector<threemf::ZipEntry> entries{{"Metadata/Slic3r_PE_model.config", std::move(*config)}};
   if (std::optional<std::string> project = prusa_project_config(plate))
     entries.push_back({"Metadata/Slic3r_PE.config", std::move(*project)});
-  return threemf::build_zip(entries);
+  return threemf::package_bytes(std::move(*model), std::move(entries));
 }
 
 }  // namespace rolypoly::slicer
