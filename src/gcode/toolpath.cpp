@@ -105,9 +105,10 @@ Error placed(Error e, std::string_view name) {
   return e;
 }
 
-// G-code has about one extruder move per 30 bytes: room for them from the start saves the
-// copies of a growing array.
-constexpr std::size_t kBytesPerMove = 30;
+// G-code has about one extruder move per 30 bytes (28.6 in the benchmark's PrusaSlicer toy,
+// which overflowed a room for one per 30): room for one per 20 from the start saves the copy
+// of a growing array and costs only address space (pages never written are never allocated).
+constexpr std::size_t kBytesPerMove = 20;
 
 template <class Read>
 Result<Toolpath> record(const ToolpathOptions& options, std::string_view name,
@@ -156,9 +157,14 @@ const LabelRun& Toolpath::run_of(std::size_t move) const {
 }
 
 LayerTable::LayerTable(const Toolpath& path) {
-  for (const ToolMove& m : path.moves)
-    if (m.kind == MoveKind::kDeposit)
-      z_.push_back(std::round(static_cast<double>(m.z) * 1e4) / 1e4);
+  // Deposits come layer after layer: only a change of height is a candidate.
+  float last = 0.0f;
+  bool any = false;
+  for (const ToolMove& m : path.moves) {
+    if (m.kind != MoveKind::kDeposit || (any && m.z == last)) continue;
+    z_.push_back(std::round(static_cast<double>(m.z) * 1e4) / 1e4);
+    last = m.z, any = true;
+  }
   std::sort(z_.begin(), z_.end());
   z_.erase(std::unique(z_.begin(), z_.end()), z_.end());
 }

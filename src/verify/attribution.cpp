@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <thread>
 #include <unordered_map>
@@ -19,7 +20,8 @@ struct Sums {
   double filament = 0, path = 0;
   std::size_t moves = 0;
 
-  void add(const Vec3& m, const Vec3& d, double vol, double fil) {
+  // A rod of `pieces` pieces: midpoint m, end-to-end vector d.
+  void add(const Vec3& m, const Vec3& d, double vol, double fil, std::size_t pieces = 1) {
     const double k = vol / 12.0;
     v += vol;
     fx += vol * m.x(), fy += vol * m.y(), fz += vol * m.z();
@@ -31,7 +33,7 @@ struct Sums {
     yz += vol * m.y() * m.z() + k * d.y() * d.z();
     filament += fil;
     path += d.norm();
-    ++moves;
+    moves += pieces;
   }
   Sums& operator+=(const Sums& o) {
     v += o.v, fx += o.fx, fy += o.fy, fz += o.fz, xx += o.xx, yy += o.yy, zz += o.zz;
@@ -161,18 +163,26 @@ class Worker {
     return -1;
   }
 
-  // A piece of a deposit on part p (toy frame: midpoint, direction and length).
+  // The region of a toy-frame point of part p: kNoRegions when the part has none.
+  static constexpr int kNoRegions = std::numeric_limits<int>::min();
+  int region_at(std::size_t p, const Vec3& toy) const {
+    const PlacedPart& part = parts_[p];
+    return part.region_of ? part.region_of(toy) : kNoRegions;
+  }
+
+  // Consecutive pieces of a deposit on part p in one region (toy frame: the run's midpoint and
+  // end-to-end vector), added as one rod: the pieces' moments sum to the rod's.
   void on_part(std::size_t p, const gcode::LabelRun& labels, std::size_t cls, bool outer,
-               long height_um, const Vec3& toy, const Vec3& d_toy, double v, double f) {
+               long height_um, const Vec3& toy, const Vec3& d_toy, double v, double f,
+               std::size_t pieces, int region) {
     PartSums& ps = sums_[p];
     const PlacedPart& part = parts_[p];
-    ps.by_class[cls].add(toy, d_toy, v, f);
-    if (part.region_of) {
-      const int r = part.region_of(toy);
-      if (r >= 0 && r < part.regions)
-        ps.by_region[static_cast<std::size_t>(r)][cls].add(toy, d_toy, v, f);
+    ps.by_class[cls].add(toy, d_toy, v, f, pieces);
+    if (region != kNoRegions) {
+      if (region >= 0 && region < part.regions)
+        ps.by_region[static_cast<std::size_t>(region)][cls].add(toy, d_toy, v, f, pieces);
       else
-        ps.outside_regions[cls].add(toy, d_toy, v, f);
+        ps.outside_regions[cls].add(toy, d_toy, v, f, pieces);
     }
     ps.by_object[labels.object] += v;
     ps.by_layer_height_um[height_um] += v;
@@ -209,28 +219,47 @@ class Worker {
     const int n = std::max(1, static_cast<int>(std::ceil(len / options_.piece_mm)));
     const double v = volume_of(m.e, vol) / n, f = filament_of(m.e, vol) / n;
     pieces_ += static_cast<std::size_t>(n);
-    // Most deposits lie well inside one part: no piece needs its own test.
+    // Pieces [first, k) of the move, on part `part` (−1: none) in `region`; from a to b in the
+    // frame given.
+    int part = -1, region = kNoRegions, first = 0;
+    auto add_run = [&](int k, const Vec3& from, const Vec3& to, bool toy_frame) {
+      const auto pieces = static_cast<std::size_t>(k - first);
+      const double share = static_cast<double>(k - first) / n;
+      const Vec3 span = (to - from) * share;
+      const Vec3 mid = from + (to - from) * ((first + 0.5 * (k - first)) / n);
+      const double rv = v * static_cast<double>(pieces), rf = f * static_cast<double>(pieces);
+      if (part < 0) {
+        excluded_[cls].add(mid, span, rv, rf, pieces);
+        excluded_by_feature_[labels.feature] += rv;
+        return;
+      }
+      const auto p = static_cast<std::size_t>(part);
+      const RigidTransform& placed = parts_[p].toy_to_plate;
+      const Vec3 toy = toy_frame ? mid : placed.apply_inverse(mid);
+      const Vec3 d_toy = toy_frame ? span : Vec3(placed.rotation.transpose() * span);
+      on_part(p, labels, cls, outer, height_um, toy, d_toy, rv, rf, pieces, region);
+    };
+    // Most deposits lie well inside one part: no piece needs its own test, only its region.
     for (std::size_t p = 0; p < lookups_.size(); ++p) {
       Vec3 ta, tb;
       if (!lookups_[p]->holds_all(a, b, layer, &ta, &tb)) continue;
-      const Vec3 dt = (tb - ta) / n;
-      for (int k = 0; k < n; ++k)
-        on_part(p, labels, cls, outer, height_um, ta + (tb - ta) * ((k + 0.5) / n), dt, v, f);
+      part = static_cast<int>(p);
+      for (int k = 0; k < n; ++k) {
+        const int r = region_at(p, ta + (tb - ta) * ((k + 0.5) / n));
+        if (k > 0 && r != region) add_run(k, ta, tb, true), first = k;
+        region = r;
+      }
+      add_run(n, ta, tb, true);
       return;
     }
-    const Vec3 dp = d / n;
     for (int k = 0; k < n; ++k) {
-      const Vec3 mid = a + d * ((k + 0.5) / n);
       Vec3 toy;
-      const int p = part_at(mid, layer, &toy);
-      if (p < 0) {
-        excluded_[cls].add(mid, dp, v, f);
-        excluded_by_feature_[labels.feature] += v;
-        continue;
-      }
-      const Vec3 d_toy = parts_[static_cast<std::size_t>(p)].toy_to_plate.rotation.transpose() * dp;
-      on_part(static_cast<std::size_t>(p), labels, cls, outer, height_um, toy, d_toy, v, f);
+      const int p = part_at(a + d * ((k + 0.5) / n), layer, &toy);
+      const int r = p < 0 ? kNoRegions : region_at(static_cast<std::size_t>(p), toy);
+      if (k > 0 && (p != part || r != region)) add_run(k, a, b, false), first = k;
+      part = p, region = r;
     }
+    add_run(n, a, b, false);
   }
 
   const gcode::Toolpath& path_;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <set>
 #include <unordered_map>
 
@@ -13,7 +14,6 @@
 namespace rolypoly::verify {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kSampleMm = 1.0;      // outer walls are sampled this often
 constexpr double kIslandCellMm = 1.0;  // plan-view grid grouping them into objects
 constexpr int kMaxLayers = 40;
@@ -154,6 +154,7 @@ double wrap_deg(double deg) {
 // Outer-wall samples of the whole toolpath, with the object label open.
 std::vector<WallPoint> outer_wall_points(const gcode::Toolpath& path) {
   std::vector<WallPoint> out;
+  out.reserve(path.moves.size() / 4);
   std::size_t run = 0;
   for (std::size_t i = 0; i < path.moves.size(); ++i) {
     while (run + 1 < path.runs.size() && path.runs[run + 1].first <= i) ++run;
@@ -171,17 +172,63 @@ std::vector<WallPoint> outer_wall_points(const gcode::Toolpath& path) {
 }
 
 // Connected groups in plan view (8-connected cells), largest first.
+// Cell (i, j) → its index in order of first appearance: a dense table over the points' box
+// (a bed is a few hundred millimetres), a hash map for a box too large for one.
+class CellIndex {
+ public:
+  explicit CellIndex(const std::vector<WallPoint>& pts) {
+    if (pts.empty()) return;
+    Vec2 lo = pts.front().xy, hi = lo;
+    for (const WallPoint& p : pts) lo = lo.cwiseMin(p.xy), hi = hi.cwiseMax(p.xy);
+    i0_ = cell(lo.x()) - 1, j0_ = cell(lo.y()) - 1;
+    const long long ni = cell(hi.x()) + 2 - i0_, nj = cell(hi.y()) + 2 - j0_;
+    if (ni * nj <= kMaxDenseCells) {
+      ni_ = ni, nj_ = nj;
+      dense_.assign(static_cast<std::size_t>(ni * nj), kNone);
+    }
+  }
+  static long long cell(double mm) {
+    return static_cast<long long>(std::floor(mm / kIslandCellMm));
+  }
+  // The index of (i, j), adding it as `fresh` when new.
+  std::uint32_t emplace(long long i, long long j, std::uint32_t fresh) {
+    if (!dense_.empty()) {
+      std::uint32_t& slot = dense_[offset(i, j)];
+      if (slot == kNone) slot = fresh;
+      return slot;
+    }
+    return sparse_.emplace(key(i, j), fresh).first->second;
+  }
+  std::uint32_t find(long long i, long long j) const {
+    if (!dense_.empty()) {
+      if (i < i0_ || j < j0_ || i >= i0_ + ni_ || j >= j0_ + nj_) return kNone;
+      return dense_[offset(i, j)];
+    }
+    auto it = sparse_.find(key(i, j));
+    return it == sparse_.end() ? kNone : it->second;
+  }
+  static constexpr std::uint32_t kNone = ~std::uint32_t{0};
+
+ private:
+  static constexpr long long kMaxDenseCells = 1 << 22;
+  static long long key(long long i, long long j) { return (i << 32) ^ (j & 0xffffffffLL); }
+  std::size_t offset(long long i, long long j) const {
+    return static_cast<std::size_t>((j - j0_) * ni_ + (i - i0_));
+  }
+  long long i0_ = 0, j0_ = 0, ni_ = 0, nj_ = 0;
+  std::vector<std::uint32_t> dense_;
+  std::unordered_map<long long, std::uint32_t> sparse_;
+};
+
 std::vector<std::vector<WallPoint>> objects_in_plan(const std::vector<WallPoint>& pts) {
-  std::unordered_map<long long, std::uint32_t> cell_index;
+  CellIndex cell_index(pts);
   std::vector<std::pair<long long, long long>> cells;
   std::vector<std::uint32_t> point_cell(pts.size());
-  auto key = [](long long i, long long j) { return (i << 32) ^ (j & 0xffffffffLL); };
   for (std::size_t k = 0; k < pts.size(); ++k) {
-    const auto i = static_cast<long long>(std::floor(pts[k].xy.x() / kIslandCellMm));
-    const auto j = static_cast<long long>(std::floor(pts[k].xy.y() / kIslandCellMm));
-    auto [it, fresh] = cell_index.emplace(key(i, j), static_cast<std::uint32_t>(cells.size()));
-    if (fresh) cells.emplace_back(i, j);
-    point_cell[k] = it->second;
+    const long long i = CellIndex::cell(pts[k].xy.x()), j = CellIndex::cell(pts[k].xy.y());
+    const std::uint32_t c = cell_index.emplace(i, j, static_cast<std::uint32_t>(cells.size()));
+    if (c == cells.size()) cells.emplace_back(i, j);
+    point_cell[k] = c;
   }
   std::vector<int> group(cells.size(), -1);
   int groups = 0;
@@ -195,10 +242,10 @@ std::vector<std::vector<WallPoint>> objects_in_plan(const std::vector<WallPoint>
       stack.pop_back();
       for (long long di = -1; di <= 1; ++di)
         for (long long dj = -1; dj <= 1; ++dj) {
-          auto it = cell_index.find(key(i + di, j + dj));
-          if (it != cell_index.end() && group[it->second] < 0) {
-            group[it->second] = groups;
-            stack.push_back(it->second);
+          const std::uint32_t c = cell_index.find(i + di, j + dj);
+          if (c != CellIndex::kNone && group[c] < 0) {
+            group[c] = groups;
+            stack.push_back(c);
           }
         }
     }
@@ -256,6 +303,18 @@ std::vector<FitLayer> fit_layers(const std::vector<WallPoint>& pts, const gcode:
   return out;
 }
 
+// Points the coarse search (yaw scan from every start) and the refinement that follows it fit;
+// the best pose is then polished on every point (docs/gcode_attribution.md, Registration).
+constexpr std::size_t kCoarsePoints = 500;
+constexpr std::size_t kRefinePoints = 2500;
+constexpr double kHopelessFarFraction = 0.5;
+
+std::size_t stride_for(std::size_t points, std::size_t wanted) {
+  return std::max<std::size_t>(1, points / wanted);
+}
+
+// The object's best pose from every start, refined on a subsample: its stats are the
+// subsample's until polish().
 Candidate fit_object(const std::vector<FitLayer>& layers, const PartToFind& part, double far_mm,
                      std::size_t object) {
   Candidate best;
@@ -289,11 +348,11 @@ Candidate fit_object(const std::vector<FitLayer>& layers, const PartToFind& part
     starts.push_back(centred(g.yaw));
   }
   if (!part.axisymmetric) {
-    for (int k = 0; k < 24; ++k) starts.push_back(centred(k * kPi / 12));
+    for (int k = 0; k < 24; ++k) starts.push_back(centred(k * std::numbers::pi / 12));
   } else if (starts.empty()) {
     starts.push_back(centred(0.0));
   }
-  const std::size_t coarse_stride = std::max<std::size_t>(1, n / 1500);
+  const std::size_t coarse_stride = stride_for(n, kCoarsePoints);
   double best_cost = 1e300;
   Pose best_pose;
   for (const Pose& s : starts) {
@@ -303,10 +362,25 @@ Candidate fit_object(const std::vector<FitLayer>& layers, const PartToFind& part
     // The design's own placement, unmoved: no need to search further.
     if (part.first_guess && &s == &starts.front() && st.far_fraction < 0.03 && st.rms < 0.1) break;
   }
-  best.pose = fitter.refine(best_pose, !part.axisymmetric, false, 60, 1);
-  best.stats = fitter.stats(best.pose);
   best.yaw_observed = !part.axisymmetric;
+  const std::size_t refine_stride = stride_for(n, kRefinePoints);
+  best.pose = best_pose;
+  best.stats = fitter.stats(best_pose, coarse_stride);
+  // Most of the walls far from the mesh from the best start: another object, left as it is
+  // (polish() refines it should no object fit).
+  if (best.stats.far_fraction > kHopelessFarFraction) return best;
+  best.pose = fitter.refine(best_pose, !part.axisymmetric, false, 60, refine_stride);
+  best.stats = fitter.stats(best.pose, refine_stride);
   return best;
+}
+
+// The candidate's pose refined on every point of its layers, and its stats on them.
+void polish(Candidate& c, const std::vector<FitLayer>& layers, const PartToFind& part,
+            double far_mm) {
+  if (layers.empty()) return;
+  const Fitter fitter(layers, part.flipped, far_mm);
+  c.pose = fitter.refine(c.pose, !part.axisymmetric, false, 60, 1);
+  c.stats = fitter.stats(c.pose);
 }
 
 std::string percent(double f) { return fmt::format("{:.0f} %", 100.0 * f); }
@@ -343,16 +417,27 @@ Result<std::vector<PartFit>> register_parts(const gcode::Toolpath& path,
       part.flipped = way == 0 ? wanted.flipped : !wanted.flipped;
       if (way == 1) part.first_guess.reset();
       z_off = z_offset(*part.mesh, part.flipped);
+      auto fits_well = [&](const Candidate& c) {
+        return c.stats.far_fraction <= options.max_far_fraction &&
+               c.stats.rms <= options.max_rms_mm;
+      };
+      // Every object fitted on a subsample; those that fit there (all of them when none
+      // does, for the closest's figures) polished on every point and judged on them.
+      std::vector<std::pair<Candidate, std::vector<FitLayer>>> fitted;
       for (std::size_t o = 0; o < objects.size(); ++o) {
         if (taken.count(o)) continue;
-        const std::vector<FitLayer> fl =
-            fit_layers(objects[o], layers, slicer, part.flipped, z_off);
+        std::vector<FitLayer> fl = fit_layers(objects[o], layers, slicer, part.flipped, z_off);
         if (fl.empty()) continue;
         Candidate c = fit_object(fl, part, options.far_mm, o);
+        fitted.emplace_back(std::move(c), std::move(fl));
+      }
+      const bool any_fits_roughly = std::any_of(fitted.begin(), fitted.end(),
+                                                [&](const auto& f) { return fits_well(f.first); });
+      for (auto& [c, fl] : fitted) {
+        if (any_fits_roughly && !fits_well(c)) continue;
+        polish(c, fl, part, options.far_mm);
         if (way == 0 && (!any || c.stats.cost < closest.stats.cost)) closest = c, any = true;
-        const bool fits_well =
-            c.stats.far_fraction <= options.max_far_fraction && c.stats.rms <= options.max_rms_mm;
-        if (fits_well && (!found || c.stats.cost < best.stats.cost)) best = c, found = true;
+        if (fits_well(c) && (!found || c.stats.cost < best.stats.cost)) best = c, found = true;
       }
     }
     if (!found) {
@@ -390,7 +475,7 @@ Result<std::vector<PartFit>> register_parts(const gcode::Toolpath& path,
     const Mat3 rz = Eigen::AngleAxisd(best.pose.yaw, Vec3::UnitZ()).toRotationMatrix();
     fit.toy_to_plate.rotation = rz * f;
     fit.toy_to_plate.translation_mm = Vec3(best.pose.t.x(), best.pose.t.y(), z_off);
-    fit.yaw_deg = wrap_deg(best.pose.yaw * 180.0 / kPi);
+    fit.yaw_deg = wrap_deg(best.pose.yaw * 180.0 / std::numbers::pi);
     fit.rms_mm = best.stats.rms;
     fit.wall_inset_mm = best.pose.inset;
     fit.far_fraction = best.stats.far_fraction;
@@ -405,7 +490,8 @@ Result<std::vector<PartFit>> register_parts(const gcode::Toolpath& path,
     if (part.first_guess) {
       fit.moved_from_guess_mm =
           (fit.toy_to_plate.translation_mm - part.first_guess->translation_mm).head<2>().norm();
-      double d = fit.yaw_deg - wrap_deg(yaw_of(*part.first_guess, part.flipped) * 180.0 / kPi);
+      double d = fit.yaw_deg -
+                 wrap_deg(yaw_of(*part.first_guess, part.flipped) * 180.0 / std::numbers::pi);
       d = std::fmod(d + 540.0, 360.0) - 180.0;
       fit.turned_from_guess_deg = d;
     }
