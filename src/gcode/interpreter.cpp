@@ -5,37 +5,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
+
+#include "core/text.h"
+#include "gcode/layer_marker.h"
 
 namespace rolypoly::gcode {
 namespace {
 
 constexpr double kInch = 25.4;
-constexpr double kPi = 3.14159265358979323846;
 // Coordinates beyond a kilometre are not a print: refuse them so every sum stays finite.
 constexpr double kMaxCoordinate = 1e6;
-
-bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r'; }
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
-  while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
-  return s;
-}
-
-bool starts_with(std::string_view s, std::string_view prefix) {
-  return s.size() >= prefix.size() && s.compare(0, prefix.size(), prefix) == 0;
-}
-
-char lower(char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; }
-
-bool starts_with_ignoring_case(std::string_view s, std::string_view prefix) {
-  if (s.size() < prefix.size()) return false;
-  for (std::size_t i = 0; i < prefix.size(); ++i) {
-    if (lower(s[i]) != lower(prefix[i])) return false;
-  }
-  return true;
-}
 
 // A leading decimal number of `s` (exponent allowed: these are comments, not words).
 std::optional<double> leading_number(std::string_view s, std::size_t* used = nullptr) {
@@ -142,38 +123,49 @@ void Interpreter::set_object(std::string_view label) {
 }
 
 void Interpreter::comment(std::string_view c) {
+  switch (layer_marker(c)) {
+    case LayerMarker::kLayerChange:
+    case LayerMarker::kChangeLayer:
+      ++info_.layer_changes;
+      return;
+    case LayerMarker::kCuraLayer:
+      ++info_.layer_markers;
+      return;
+    case LayerMarker::kNone:
+      break;
+  }
   switch (c.front()) {
     case 'T':
-      if (starts_with(c, "TYPE:")) return set_feature(trim(c.substr(5)));
-      if (starts_with(c, "TIME_ELAPSED:")) {
+      if (c.starts_with("TYPE:")) return set_feature(trim(c.substr(5)));
+      if (c.starts_with("TIME_ELAPSED:")) {
         if (auto v = leading_number(c.substr(13))) info_.time_elapsed_s = *v;
         return;
       }
-      if (starts_with(c, "TIME:")) {
+      if (c.starts_with("TIME:")) {
         if (auto v = leading_number(c.substr(5))) info_.time_header_s = *v;
         return;
       }
       return;
     case 'F':
-      if (starts_with(c, "FEATURE:")) return set_feature(trim(c.substr(8)));
-      if (starts_with(c, "FLAVOR:")) {
+      if (c.starts_with("FEATURE:")) return set_feature(trim(c.substr(8)));
+      if (c.starts_with("FLAVOR:")) {
         info_.flavor = std::string(trim(c.substr(7)));
         // Cura's UltiGCode and "(Volumetric)" flavours give E in mm³.
         flavor_volumetric_ =
             info_.flavor == "UltiGCode" || info_.flavor.find("Volumetric") != std::string::npos;
         return;
       }
-      if (starts_with(c, "Filament used:")) {  // Cura: "0.71392m", "0m" when unknown
+      if (c.starts_with("Filament used:")) {  // Cura: "0.71392m", "0m" when unknown
         if (auto v = sum_of_list(c.substr(14)); v && *v > 0) info_.footer_filament_mm = *v * 1000;
       }
       return;
     case 'M':
-      if (starts_with(c, "MESH:")) {
+      if (c.starts_with("MESH:")) {
         const std::string_view name = trim(c.substr(5));
         return set_object(name == "NONMESH" ? std::string_view() : name);
       }
       // UltiGCode's material volume (mm³); CuraEngine's command line leaves 6666 there.
-      if (starts_with(c, "MATERIAL:")) {
+      if (c.starts_with("MATERIAL:")) {
         if (auto v = leading_number(c.substr(9)); v && *v > 0 && *v != 6666) {
           info_.footer_filament_cm3 = *v / 1000.0;
           info_.cura_material_volume_mm3 = *v;
@@ -181,18 +173,14 @@ void Interpreter::comment(std::string_view c) {
       }
       return;
     case 'L':
-      if (c == "LAYER_CHANGE") {  // PrusaSlicer, OrcaSlicer
-        ++info_.layer_changes;
-      } else if (starts_with(c, "LAYER:")) {
-        ++info_.layer_markers;
-      } else if (starts_with(c, "Layer height:")) {  // Cura's header
+      if (c.starts_with("Layer height:")) {  // Cura's header
         if (auto v = leading_number(c.substr(13)); v && *v > 0 && *v < 10)
           info_.layer_height_mm = *v;
       }
       return;
     case 'S':
       // Cura's GUI appends its settings, serialised and cut into ;SETTING_3 lines.
-      if (starts_with(c, "SETTING_3 ")) {
+      if (c.starts_with("SETTING_3 ")) {
         constexpr std::size_t kMaxSettings = std::size_t{1} << 20;
         if (cura_settings_.size() < kMaxSettings) cura_settings_.append(c.substr(10));
         if (info_.cura_material_diameter_mm) return;
@@ -208,30 +196,26 @@ void Interpreter::comment(std::string_view c) {
       }
       break;
     case 'E':
-      if (starts_with(c, "EXTRUDER_TRAIN.0.MATERIAL.VOLUME_USED:")) {  // Griffin, mm³
+      if (c.starts_with("EXTRUDER_TRAIN.0.MATERIAL.VOLUME_USED:")) {  // Griffin, mm³
         if (auto v = leading_number(c.substr(38)); v && *v > 0) info_.cura_material_volume_mm3 = *v;
         return;
       }
       break;
     case 'G':
-      if (starts_with(c, "Generated with ") && info_.slicer.empty()) {
+      if (c.starts_with("Generated with ") && info_.slicer.empty()) {
         info_.slicer = std::string(trim(c.substr(15)));
       }
       return;
     default:
       break;
   }
-  if (starts_with(c, "feature ")) return set_feature(trim(c.substr(8)));  // Simplify3D
-  if (c == "CHANGE_LAYER") {                                              // BambuStudio
-    ++info_.layer_changes;
-    return;
-  }
-  if (starts_with(c, "printing object ")) return set_object(trim(c.substr(16)));
-  if (starts_with(c, "stop printing object")) return set_object({});
-  if (starts_with(c, "start printing object, unique label id:")) {  // OrcaSlicer, Bambu
+  if (c.starts_with("feature ")) return set_feature(trim(c.substr(8)));  // Simplify3D
+  if (c.starts_with("printing object ")) return set_object(trim(c.substr(16)));
+  if (c.starts_with("stop printing object")) return set_object({});
+  if (c.starts_with("start printing object, unique label id:")) {  // OrcaSlicer, Bambu
     return set_object(fmt::format("label id {}", trim(c.substr(39))));
   }
-  if (starts_with(c, "stop printing object, unique label id:")) return set_object({});
+  if (c.starts_with("stop printing object, unique label id:")) return set_object({});
   if (starts_with_ignoring_case(c, "generated by ")) {
     if (info_.slicer.empty()) {
       std::string_view s = trim(c.substr(13));
@@ -240,7 +224,7 @@ void Interpreter::comment(std::string_view c) {
     }
     return;
   }
-  if (starts_with(c, "estimated printing time (normal mode) =")) {
+  if (c.starts_with("estimated printing time (normal mode) =")) {
     if (auto v = duration(c.size() > 40 ? c.substr(40) : std::string_view{}))
       info_.time_normal_s = *v;
     return;
@@ -251,31 +235,31 @@ void Interpreter::comment(std::string_view c) {
     if (auto v = duration(rest)) info_.time_normal_s = *v;
     return;
   }
-  if (starts_with(c, "filament used [mm] =")) {
+  if (c.starts_with("filament used [mm] =")) {
     if (auto v = sum_of_list(c.substr(20))) info_.footer_filament_mm = *v;
     return;
   }
-  if (starts_with(c, "filament used [cm3] =")) {
+  if (c.starts_with("filament used [cm3] =")) {
     if (auto v = sum_of_list(c.substr(21))) info_.footer_filament_cm3 = *v;
     return;
   }
-  if (starts_with(c, "filament_diameter =")) {  // PrusaSlicer/OrcaSlicer trailing config
+  if (c.starts_with("filament_diameter =")) {  // PrusaSlicer/OrcaSlicer trailing config
     if (auto v = leading_number(c.substr(19).substr(0, c.substr(19).find(',')));
         v && *v > 0 && *v < 100) {
       info_.filament_diameter_mm = *v;
     }
     return;
   }
-  if (starts_with(c, "layer_height =")) {  // PrusaSlicer's config: global, not per object
+  if (c.starts_with("layer_height =")) {  // PrusaSlicer's config: global, not per object
     if (!info_.layer_height_mm)
       if (auto v = leading_number(c.substr(14)); v && *v > 0 && *v < 10) info_.layer_height_mm = *v;
     return;
   }
-  if (starts_with(c, "rolypoly: design_hash = ")) {
+  if (c.starts_with("rolypoly: design_hash = ")) {
     info_.rolypoly_design_hash = std::string(trim(c.substr(24)));
     return;
   }
-  if (starts_with(c, "use_volumetric_e =")) {
+  if (c.starts_with("use_volumetric_e =")) {
     info_.config_volumetric_e = trim(c.substr(18)) == "1";
     return;
   }
@@ -505,13 +489,14 @@ Status Interpreter::arc(const GcodeLine& g, bool clockwise) {
   const double tp = target[p] - cp, tq = target[q] - cq;
   const double r1 = std::hypot(tp, tq);
   double angle = std::atan2(sp * tq - sq * tp, sp * tp + sq * tq);
-  if (angle < 0) angle += 2 * kPi;
-  if (clockwise) angle -= 2 * kPi;
+  if (angle < 0) angle += 2 * std::numbers::pi;
+  if (clockwise) angle -= 2 * std::numbers::pi;
   if (angle == 0.0 && target[p] == position_[p] && target[q] == position_[q]) {
-    angle = clockwise ? -2 * kPi : 2 * kPi;  // a full circle
+    angle = clockwise ? -2 * std::numbers::pi : 2 * std::numbers::pi;  // a full circle
   }
   const double turns = std::floor(std::fabs(g.value_or('P', 1.0))) - 1.0;  // P: extra turns
-  if (turns > 0 && turns < 1000) angle += (clockwise ? -2 * kPi : 2 * kPi) * turns;
+  if (turns > 0 && turns < 1000)
+    angle += (clockwise ? -2 * std::numbers::pi : 2 * std::numbers::pi) * turns;
 
   // Chords within the tolerance: sagitta r (1 − cos(φ/2)) ≤ tol.
   const double r_max = std::max(r0, r1);

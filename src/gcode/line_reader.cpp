@@ -191,4 +191,27 @@ Status split_lines(std::string_view text, const LineLimits& limits, const LineFn
   return run(source, text.size(), "<memory>", limits, on_line, {}, truncated_lines);
 }
 
+Status split_parsed_lines(std::string_view text, const LineLimits& limits,
+                          const ParsedLineFn& on_line, std::size_t* truncated_lines) {
+  ParsedLine parsed;
+  return split_lines(
+      text, limits,
+      [&](std::string_view line, std::size_t number) {
+        parsed.text = line;
+        parsed.number = number;
+        parse_gcode_line(line, parsed.parsed);
+        return on_line(parsed);
+      },
+      truncated_lines);
+}
+
+Error placed_in(Error e, std::string_view name) {
+  if (e.where.rfind("line ", 0) == 0) {
+    e.where = fmt::format("{}:{}", name, e.where.substr(5));
+  } else if (e.where.empty()) {
+    e.where = std::string(name);
+  }
+  return e;
+}
+
 }  // namespace rolypoly::gcode

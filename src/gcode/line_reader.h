@@ -53,4 +53,13 @@ Status read_parsed_lines(const std::filesystem::path& path, const LineLimits& li
 Status split_lines(std::string_view text, const LineLimits& limits, const LineFn& on_line,
                    std::size_t* truncated_lines = nullptr);
 
+// split_lines with every line parsed (parse_gcode_line), on the caller's thread: what
+// read_parsed_lines does for a file.
+Status split_parsed_lines(std::string_view text, const LineLimits& limits,
+                          const ParsedLineFn& on_line, std::size_t* truncated_lines = nullptr);
+
+// An error of the readers above placed in the file `name`: "line 12" becomes "name:12", an
+// error without a place gets `name`.
+Error placed_in(Error e, std::string_view name);
+
 }  // namespace rolypoly::gcode

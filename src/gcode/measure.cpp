@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <numbers>
 #include <utility>
 
 #include "gcode/interpreter.h"
@@ -12,8 +13,6 @@
 
 namespace rolypoly::gcode {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Raw sums in E units about a local origin: e, e·m, e·(m mᵀ + d dᵀ/12). Plain doubles in
 // blocks, folded into Kahan-compensated totals (STYLE.md, Numerics).
@@ -155,7 +154,7 @@ class Measurer final : public ExtrusionSink {
       r.filament_diameter_mm = *info.filament_diameter_mm;
       r.filament_diameter_source = "file";
     }
-    conv.area_mm2 = kPi * 0.25 * r.filament_diameter_mm * r.filament_diameter_mm;
+    conv.area_mm2 = std::numbers::pi * 0.25 * r.filament_diameter_mm * r.filament_diameter_mm;
     const ExtruderEvents& ev = in.events();
     const bool linear_used = any_linear_ || ev.retracted.linear > 0 || ev.primed.linear > 0;
     if (linear_used && !conv.linear_is_volumetric && conv.area_mm2 <= 0.0) {
@@ -315,16 +314,6 @@ class Measurer final : public ExtrusionSink {
   std::optional<Error> error_;
 };
 
-// "line 12" → "name:12".
-Error placed(Error e, std::string_view name) {
-  if (e.where.rfind("line ", 0) == 0) {
-    e.where = fmt::format("{}:{}", name, e.where.substr(5));
-  } else if (e.where.empty()) {
-    e.where = std::string(name);
-  }
-  return e;
-}
-
 template <class Read>
 Result<ExtrusionReport> measure(const ReadOptions& options, std::string_view name, Read read) {
   if (options.filament_diameter_mm &&
@@ -354,13 +343,13 @@ Result<ExtrusionReport> measure(const ReadOptions& options, std::string_view nam
         return ok_status();
       },
       &truncated);
-  if (!s.ok()) return placed(s.error(), name);
+  if (!s.ok()) return placed_in(s.error(), name);
   if (interpreter.moves() == 0) {
     return make_error(ErrorCode::kParse, "no G-code moves (G0/G1/G2/G3): is this a G-code file?",
                       std::string(name));
   }
   auto report = measurer.finish(interpreter, truncated);
-  if (!report.ok()) return placed(report.error(), name);
+  if (!report.ok()) return placed_in(report.error(), name);
   return report;
 }
 
@@ -395,16 +384,7 @@ Result<ExtrusionReport> measure_gcode_text(std::string_view gcode, const ReadOpt
                                            std::string_view name) {
   return measure(options, name,
                  [&](const LineLimits& limits, const ParsedLineFn& fn, std::size_t* t) {
-                   ParsedLine parsed;
-                   return split_lines(
-                       gcode, limits,
-                       [&](std::string_view text, std::size_t number) {
-                         parsed.text = text;
-                         parsed.number = number;
-                         parse_gcode_line(text, parsed.parsed);
-                         return fn(parsed);
-                       },
-                       t);
+                   return split_parsed_lines(gcode, limits, fn, t);
                  });
 }
 

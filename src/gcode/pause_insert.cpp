@@ -2,10 +2,10 @@
 
 #include <fmt/core.h>
 
-#include <charconv>
-#include <cmath>
+#include <optional>
 #include <utility>
 
+#include "core/text.h"
 #include "gcode/gcode_line.h"
 #include "gcode/line_reader.h"
 
@@ -15,24 +15,6 @@ namespace {
 // A layer start held longer than this without a z is not waited on any further.
 constexpr std::size_t kMaxHeldLines = 4096;
 constexpr double kZToleranceMm = 1e-4;  // slicers print z to 3 decimals
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
-    s.remove_suffix(1);
-  return s;
-}
-
-bool starts_with(std::string_view s, std::string_view prefix) {
-  return s.substr(0, prefix.size()) == prefix;
-}
-
-bool parse_number(std::string_view s, double& out) {
-  s = trim(s);
-  const char* end = s.data() + s.size();
-  auto [p, ec] = std::from_chars(s.data(), end, out);
-  return ec == std::errc() && p == end && std::isfinite(out);
-}
 
 bool needs_message(std::string_view command) {
   return command == "M0" || command == "M1" || command == "M25" || command == "M226";
@@ -80,28 +62,27 @@ Status PauseInserter::feed(std::string_view line, const EmitFn& emit) {
   ++line_no_;
   if (done_) return emit(line);
   const std::string_view t = trim(line);
-  if (starts_with(t, kPauseMarker)) {
+  if (t.starts_with(kPauseMarker)) {
     result_.already_present = true;
     done_ = true;
     if (Status s = flush(emit); !s) return s;
     return emit(line);
   }
-  const bool prusa_layer = t == ";LAYER_CHANGE";
-  const bool cura_layer = starts_with(t, ";LAYER:");
-  if (prusa_layer || cura_layer) {
+  const std::string_view comment = t.starts_with(';') ? trim(t.substr(1)) : std::string_view();
+  if (const LayerMarker marker = layer_marker(comment); marker != LayerMarker::kNone) {
     // A new layer start while the last one's z is still unknown: let the old one go.
     if (Status s = flush(emit); !s) return s;
     held_.emplace_back(line);
     held_first_line_ = line_no_;
-    wait_ = prusa_layer ? Wait::kPrusaZ : Wait::kCuraMove;
+    marker_ = marker;
+    wait_ = marker == LayerMarker::kCuraLayer ? Wait::kMove : Wait::kZComment;
     return Unit{};
   }
   if (wait_ == Wait::kNone) return emit(line);
   held_.emplace_back(line);
-  double z = 0.0;
-  if (wait_ == Wait::kPrusaZ && starts_with(t, ";Z:") && parse_number(t.substr(3), z))
-    return decide(z, emit);
-  if (wait_ == Wait::kCuraMove) {
+  if (wait_ == Wait::kZComment)
+    if (const std::optional<double> z = layer_z_of(marker_, comment)) return decide(*z, emit);
+  if (wait_ == Wait::kMove) {
     const GcodeLine g = parse_gcode_line(line);
     if ((g.is('G', 0) || g.is('G', 1)) && g.has_value('Z'))
       return decide(g.value_or('Z', 0.0), emit);
@@ -136,8 +117,9 @@ Result<std::string> insert_pause(std::string_view gcode, const PauseSpec& spec,
         ErrorCode::kInvalidArgument,
         r.layers_seen == 0
             ? std::string(
-                  "the G-code has no layer markers (;LAYER_CHANGE with ;Z:, or ;LAYER:) "
-                  "to place the weight's pause at: slice with PrusaSlicer, OrcaSlicer or Cura")
+                  "the G-code has no layer markers (;LAYER_CHANGE with ;Z:, ;LAYER:, or "
+                  "; CHANGE_LAYER with ; Z_HEIGHT:) to place the weight's pause at: slice with "
+                  "PrusaSlicer, OrcaSlicer, BambuStudio or Cura")
             : fmt::format("no layer of the G-code ({} layers) lies above the cavity's roof at z "
                           "{:.3f} mm: is it sliced from this design?",
                           r.layers_seen, spec.closing_z_mm));

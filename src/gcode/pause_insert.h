@@ -5,8 +5,10 @@
 // for M0/M1 (and M25, M226) an M117 message says what to do.
 //
 // Streams line by line (constant memory apart from the lines of one layer start it holds
-// while looking for that layer's z). Layers are recognised as the slicers mark them:
+// while looking for that layer's z). Layers are recognised as the slicers mark them
+// (gcode/layer_marker.h):
 //   PrusaSlicer/OrcaSlicer  ;LAYER_CHANGE then ;Z:<z>
+//   BambuStudio             ; CHANGE_LAYER then ; Z_HEIGHT: <z>
 //   Cura                    ;LAYER:<n>, then the first G0/G1 with a Z word
 // Idempotent: a file that already holds the block (its first line, kPauseMarker) passes
 // through unchanged.
@@ -18,6 +20,7 @@
 #include <vector>
 
 #include "core/result.h"
+#include "gcode/layer_marker.h"
 
 namespace rolypoly::gcode {
 
@@ -63,7 +66,9 @@ class PauseInserter {
   PauseResult result_;
   std::size_t line_no_ = 0;
   bool done_ = false;  // inserted, found, or past the closing layer
-  enum class Wait { kNone, kPrusaZ, kCuraMove } wait_ = Wait::kNone;
+  // After a layer's marker: its height comes in a comment, or in the next move with a Z.
+  enum class Wait { kNone, kZComment, kMove } wait_ = Wait::kNone;
+  LayerMarker marker_ = LayerMarker::kNone;
   std::vector<std::string> held_;
   std::size_t held_first_line_ = 0;
 };

@@ -96,15 +96,6 @@ class Recorder final : public ExtrusionSink {
   std::optional<Error> error_;
 };
 
-Error placed(Error e, std::string_view name) {
-  if (e.where.rfind("line ", 0) == 0) {
-    e.where = fmt::format("{}:{}", name, e.where.substr(5));
-  } else if (e.where.empty()) {
-    e.where = std::string(name);
-  }
-  return e;
-}
-
 // G-code has about one extruder move per 30 bytes (28.6 in the benchmark's PrusaSlicer toy,
 // which overflowed a room for one per 30): room for one per 20 from the start saves the copy
 // of a growing array and costs only address space (pages never written are never allocated).
@@ -136,7 +127,7 @@ Result<Toolpath> record(const ToolpathOptions& options, std::string_view name,
         return ok_status();
       },
       &out.truncated_comment_lines);
-  if (!s.ok()) return placed(s.error(), name);
+  if (!s.ok()) return placed_in(s.error(), name);
   if (interpreter.moves() == 0)
     return make_error(ErrorCode::kParse, "no G-code moves (G0/G1/G2/G3): is this a G-code file?",
                       std::string(name));
@@ -198,16 +189,7 @@ Result<Toolpath> read_toolpath_text(std::string_view gcode, const ToolpathOption
                                     std::string_view name) {
   return record(options, name, gcode.size(),
                 [&](const LineLimits& limits, const ParsedLineFn& fn, std::size_t* t) {
-                  ParsedLine parsed;
-                  return split_lines(
-                      gcode, limits,
-                      [&](std::string_view text, std::size_t number) {
-                        parsed.text = text;
-                        parsed.number = number;
-                        parse_gcode_line(text, parsed.parsed);
-                        return fn(parsed);
-                      },
-                      t);
+                  return split_parsed_lines(gcode, limits, fn, t);
                 });
 }
 
