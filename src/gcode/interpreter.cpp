@@ -414,23 +414,23 @@ void Interpreter::segment(const Vec3& from, const Vec3& to, double de, bool xy_t
   }
 }
 
-Result<Vec3> Interpreter::target_of(const GcodeLine& g, double scale) const {
-  Vec3 target = position_;
+char Interpreter::target_of(const GcodeLine& g, double scale, Vec3& target) const {
+  target = position_;
   for (int a = 0; a < 3; ++a) {
     const char l = static_cast<char>('X' + a);
     if (!g.has_value(l)) continue;  // as Marlin, a letter without a value does not move
     const double v = g.values[static_cast<std::size_t>(l - 'A')] * scale;
     target[a] = axes_relative_ ? position_[a] + v : v + offset_[a];
-    if (!finite_coordinate(target[a])) return error(fmt::format("{} out of range", l));
+    if (!finite_coordinate(target[a])) return l;
   }
-  return target;
+  return 0;
 }
 
 Status Interpreter::move(const GcodeLine& g) {
   const double scale = inches_ ? kInch : 1.0;
-  Result<Vec3> end = target_of(g, scale);
-  if (!end) return end.error();
-  const Vec3 target = *end;
+  Vec3 target;
+  if (const char axis = target_of(g, scale, target))
+    return error(fmt::format("{} out of range", axis));
   double de = 0.0;
   if (g.has_value('E')) {
     const double v = g.value_or('E', 0.0) * scale;
@@ -452,9 +452,9 @@ Status Interpreter::arc(const GcodeLine& g, bool clockwise) {
   if (plane_ == 18) p = 2, q = 0, lin = 1, ip = 'K', iq = 'I';
   if (plane_ == 19) p = 1, q = 2, lin = 0, ip = 'J', iq = 'K';
 
-  Result<Vec3> end = target_of(g, scale);
-  if (!end) return end.error();
-  const Vec3 target = *end;
+  Vec3 target;
+  if (const char axis = target_of(g, scale, target))
+    return error(fmt::format("{} out of range", axis));
   double de = 0.0;
   if (g.has_value('E')) {
     const double v = g.value_or('E', 0.0) * scale;

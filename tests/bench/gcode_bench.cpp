@@ -4,16 +4,18 @@
 // constant memory). Figures, never pass/fail. Throughput is given per wall-clock second
 // and per second of this thread's CPU time: the machine may be shared.
 //
-// BM_GCodeAgainstWc puts `rolypoly gcode-stats` and `rolypoly verify` side by side with
-// `wc -l` on the same cached file, in one run (best of three wall-clock times each), and
-// prints the ratios (docs/gcode_attribution.md: at most 4). verify needs a design: the bunny's
-// toy (rolypoly design at 150 mm, its toy.3mf sliced by prusa-slicer; about 52 MB), made once
-// in the cache (a few minutes).
+// BM_GCodeAgainstWc puts `rolypoly gcode-stats` and `rolypoly verify` (its design loaded and
+// the G-code checked) side by side with `wc -l` on the same cached file, in one run (best of
+// three each), and prints the ratios of wall-clock times (docs/gcode_attribution.md: at most 4,
+// on a quiet machine) and of CPU times (the work, which a shared machine does not change). verify
+// needs a design: the bunny's toy (rolypoly design at 150 mm, its toy.3mf sliced by prusa-slicer;
+// about 52 MB), made once in the cache (a few minutes).
 //
 // The G-code is made on the first run (prusa-slicer, about a minute) and cached in
 // $ROLYPOLY_BENCH_CACHE, else in bench_cache/ beside the binary.
 // Run: build/tests/rolypoly_bench --benchmark_filter=GCode
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 #include <time.h>
 
 #include <algorithm>
@@ -225,20 +227,40 @@ const ToyInput& bunny_toy() {
   return input;
 }
 
-double wall_s(const std::function<void()>& fn) {
-  const auto t0 = std::chrono::steady_clock::now();
-  fn();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+// Wall-clock and CPU seconds of one run: this process's CPU (all its threads) and its
+// children's (wc). On a shared machine the wall clock counts the waits for a core too: the CPU
+// time is the work, whatever the load.
+struct Timing {
+  double wall_s = 1e300, cpu_s = 1e300;
+};
+
+double process_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  rusage children{};
+  getrusage(RUSAGE_CHILDREN, &children);
+  auto seconds = [](const timeval& v) {
+    return static_cast<double>(v.tv_sec) + 1e-6 * static_cast<double>(v.tv_usec);
+  };
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec) +
+         seconds(children.ru_utime) + seconds(children.ru_stime);
 }
 
-// Best of three wall-clock seconds.
-double best_of_three(const std::function<void()>& fn) {
-  double best = 1e300;
-  for (int i = 0; i < 3; ++i) best = std::min(best, wall_s(fn));
+// Best of three, each figure on its own.
+Timing best_of_three(const std::function<void()>& fn) {
+  Timing best;
+  for (int i = 0; i < 3; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const double cpu0 = process_cpu_s();
+    fn();
+    best.cpu_s = std::min(best.cpu_s, process_cpu_s() - cpu0);
+    best.wall_s = std::min(
+        best.wall_s, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
   return best;
 }
 
-double wc_seconds(const fs::path& file) {
+Timing wc_seconds(const fs::path& file) {
   const std::string command = "wc -l " + shell_quoted(file.string()) + " >/dev/null";
   return best_of_three([&] {
     if (std::system(command.c_str()) != 0) std::fprintf(stderr, "wc failed\n");
@@ -256,37 +278,48 @@ void BM_GCodeAgainstWc(benchmark::State& state) {
     // Warm the page cache for both files first.
     wc_seconds(*plain.path);
     wc_seconds(*toy.gcode);
-    const double wc_plain = wc_seconds(*plain.path), wc_toy = wc_seconds(*toy.gcode);
-    const double stats_plain = best_of_three([&] {
+    const Timing wc_plain = wc_seconds(*plain.path), wc_toy = wc_seconds(*toy.gcode);
+    const Timing stats_plain = best_of_three([&] {
       Result<gcode::ExtrusionReport> r = gcode::measure_gcode(*plain.path);
       if (!r) std::fprintf(stderr, "%s\n", r.error().describe().c_str());
     });
-    const double stats_toy = best_of_three([&] {
+    const Timing stats_toy = best_of_three([&] {
       Result<gcode::ExtrusionReport> r = gcode::measure_gcode(*toy.gcode);
       if (!r) std::fprintf(stderr, "%s\n", r.error().describe().c_str());
     });
-    const double verify_toy = best_of_three([&] {
+    // verify as the command runs it: the design loaded, then the G-code checked.
+    const Timing verify_toy = best_of_three([&] {
+      Result<verify::Design> d = verify::load_design(*toy.design);
+      if (!d) return (void)std::fprintf(stderr, "%s\n", d.error().describe().c_str());
       Result<verify::VerifyReport> r =
-          verify::verify_print(*toy.gcode, *design, verify::VerifyOptions{});
+          verify::verify_print(*toy.gcode, *d, verify::VerifyOptions{});
       if (!r) std::fprintf(stderr, "%s\n", r.error().describe().c_str());
     });
-    const double load = best_of_three([&] { (void)verify::load_design(*toy.design); });
+    const Timing load = best_of_three([&] { (void)verify::load_design(*toy.design); });
     state.counters["plain_MB"] = static_cast<double>(fs::file_size(*plain.path)) / 1e6;
     state.counters["toy_MB"] = static_cast<double>(fs::file_size(*toy.gcode)) / 1e6;
-    state.counters["wc_plain_s"] = wc_plain;
-    state.counters["wc_toy_s"] = wc_toy;
-    state.counters["stats_plain_s"] = stats_plain;
-    state.counters["stats_toy_s"] = stats_toy;
-    state.counters["verify_toy_s"] = verify_toy;
-    state.counters["design_load_s"] = load;
-    state.counters["stats_over_wc_plain"] = stats_plain / wc_plain;
-    state.counters["stats_over_wc_toy"] = stats_toy / wc_toy;
-    state.counters["verify_over_wc_toy"] = (verify_toy + load) / wc_toy;
+    state.counters["wc_plain_s"] = wc_plain.wall_s;
+    state.counters["wc_toy_s"] = wc_toy.wall_s;
+    state.counters["stats_plain_s"] = stats_plain.wall_s;
+    state.counters["stats_toy_s"] = stats_toy.wall_s;
+    state.counters["verify_toy_s"] = verify_toy.wall_s;
+    state.counters["design_load_s"] = load.wall_s;
+    state.counters["stats_over_wc_plain"] = stats_plain.wall_s / wc_plain.wall_s;
+    state.counters["stats_over_wc_toy"] = stats_toy.wall_s / wc_toy.wall_s;
+    state.counters["verify_over_wc_toy"] = verify_toy.wall_s / wc_toy.wall_s;
+    state.counters["stats_cpu_over_wc_cpu_plain"] = stats_plain.cpu_s / wc_plain.cpu_s;
+    state.counters["verify_cpu_over_wc_cpu_toy"] = verify_toy.cpu_s / wc_toy.cpu_s;
     std::printf(
-        "gcode-stats / wc -l: %.2f (84 MB bunny: %.3f s / %.3f s), %.2f (bunny toy: %.3f s / "
-        "%.3f s); verify / wc -l: %.2f (bunny toy, design load %.3f s + %.3f s / %.3f s)\n",
-        stats_plain / wc_plain, stats_plain, wc_plain, stats_toy / wc_toy, stats_toy, wc_toy,
-        (verify_toy + load) / wc_toy, load, verify_toy, wc_toy);
+        "wall clock: gcode-stats / wc -l: %.2f (84 MB bunny: %.3f s / %.3f s), %.2f (bunny toy: "
+        "%.3f s / %.3f s); verify / wc -l: %.2f (bunny toy: %.3f s, of which design load %.3f s "
+        "/ %.3f s)\n"
+        "CPU time:   gcode-stats / wc -l: %.2f (84 MB bunny: %.3f s / %.3f s); verify / wc -l: "
+        "%.2f (bunny toy: %.3f s / %.3f s)\n",
+        stats_plain.wall_s / wc_plain.wall_s, stats_plain.wall_s, wc_plain.wall_s,
+        stats_toy.wall_s / wc_toy.wall_s, stats_toy.wall_s, wc_toy.wall_s,
+        verify_toy.wall_s / wc_toy.wall_s, verify_toy.wall_s, load.wall_s, wc_toy.wall_s,
+        stats_plain.cpu_s / wc_plain.cpu_s, stats_plain.cpu_s, wc_plain.cpu_s,
+        verify_toy.cpu_s / wc_toy.cpu_s, verify_toy.cpu_s, wc_toy.cpu_s);
   }
 }
 BENCHMARK(BM_GCodeAgainstWc)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
