@@ -95,6 +95,55 @@ TEST_F(Attribution2Boxes, CentresOfTheDepositsAreInTheToyFrameHalfALayerDown) {
   EXPECT_NEAR(c.z(), 0.1, 1e-6);  // the bead's middle, under the nozzle at 0.2
 }
 
+// One line from over A across the gap to over B (x 22 → 48 at y 5, 52 pieces of 0.5 mm): each
+// stretch counts where it lies, with the moments of a uniform rod of that stretch, and a region
+// function splits A's share where its regions meet (toy x 5).
+TEST(Attribution, ALineAcrossTwoPartsAndTheGapIsSplitWhereItLies) {
+  auto path =
+      gcode::read_toolpath_text("M83\nG1 Z0.2 F600\n;TYPE:Perimeter\nG1 X22 Y5\nG1 X48 Y5 E26\n");
+  ASSERT_TRUE(path) << path.error().describe();
+  const gcode::LayerTable layers(*path);
+  std::vector<PlacedPart> parts(2);
+  parts[0].mesh = &kBox;
+  parts[0].toy_to_plate = at_x(20);
+  parts[0].regions = 2;
+  parts[0].region_of = [](const Vec3& toy) { return toy.x() < 5.0 ? 0 : 1; };
+  parts[1].mesh = &kBox;
+  parts[1].toy_to_plate = at_x(40);
+  AttributionOptions o;
+  o.filament_area_mm2 = 1.0;
+  const Attribution att = attribute_toolpath(*path, layers, parts, o);
+  EXPECT_NEAR(total_mm3(att.parts[0].by_class), 8.0, 1e-9);  // plate x 22…30
+  EXPECT_NEAR(total_mm3(att.excluded), 10.0, 1e-9);          // 30…40
+  EXPECT_NEAR(total_mm3(att.parts[1].by_class), 8.0, 1e-9);  // 40…48
+  EXPECT_EQ(att.pieces, 52u);
+  constexpr auto kWall = static_cast<std::size_t>(gcode::FeatureClass::kWall);
+  // A rod from toy x a to b of volume V: centroid (a + b) / 2, ∫(x − c)² dV = V (b − a)² / 12.
+  auto expect_rod = [](const gcode::FeatureTotals& t, double a, double b, std::size_t pieces) {
+    const double v = b - a, c = 0.5 * (a + b);
+    ASSERT_NEAR(t.volume.zeroth, v, 1e-9);
+    EXPECT_NEAR(t.volume.first.x(), v * c, 1e-9);
+    EXPECT_NEAR(t.volume.second(0, 0) - v * c * c, v * v * v / 12.0, 1e-9);
+    EXPECT_NEAR(t.path_mm, v, 1e-9);
+    EXPECT_EQ(t.moves, pieces);
+  };
+  expect_rod(att.parts[0].by_class[kWall], 2.0, 10.0, 16);
+  expect_rod(att.parts[0].by_region[0][kWall], 2.0, 5.0, 6);
+  expect_rod(att.parts[0].by_region[1][kWall], 5.0, 10.0, 10);
+  expect_rod(att.parts[1].by_class[kWall], 0.0, 8.0, 16);
+  expect_rod(att.excluded[kWall], 30.0, 40.0, 20);  // plate frame
+
+  // A line well inside A (no piece tested on its own) is split by region all the same.
+  auto inside =
+      gcode::read_toolpath_text("M83\nG1 Z0.2 F600\n;TYPE:Perimeter\nG1 X21 Y5\nG1 X29 Y5 E8\n");
+  ASSERT_TRUE(inside) << inside.error().describe();
+  const Attribution in_a = attribute_toolpath(*inside, gcode::LayerTable(*inside), parts, o);
+  expect_rod(in_a.parts[0].by_class[kWall], 1.0, 9.0, 16);
+  expect_rod(in_a.parts[0].by_region[0][kWall], 1.0, 5.0, 8);
+  expect_rod(in_a.parts[0].by_region[1][kWall], 5.0, 9.0, 8);
+  EXPECT_NEAR(total_mm3(in_a.excluded), 0.0, 1e-12);
+}
+
 TEST(Verdict, ThreeWordsFromTheBalanceAndTheAllowedLean) {
   design::ToyCheck c;
   c.balance = design::Balance::kRightsItself;
