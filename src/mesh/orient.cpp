@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace rolypoly::mesh {
 namespace {
@@ -39,7 +40,7 @@ double winding_number(const std::vector<Vec3>& v, const std::vector<Triangle>& t
     const double den = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
     sum += 2.0 * std::atan2(num, den);
   }
-  return sum / (4.0 * M_PI);
+  return sum / (4.0 * std::numbers::pi);
 }
 
 }  // namespace
