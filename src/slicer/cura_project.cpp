@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <iterator>
 
 #include "slicer/slicer_settings.h"
 #include "threemf/package_writer.h"
