@@ -60,7 +60,7 @@ test::CommandResult design_spot_any_share(const std::string& height_mm, const st
   return design_upright(kSpot, out, all, env);
 }
 
-// Item 1: the printer's build volume. 400 mm does not fit a Prusa MK3S (210 mm high): exit 5
+// The printer's build volume. 400 mm does not fit a Prusa MK3S (210 mm high): exit 5
 // before any design work, with the largest --height that fits; that height designs a toy
 // whose parts, placed as design.json says, lie inside the bed and under the printer's height.
 TEST(DesignMaker, AToyTooTallForThePrinterFailsWithTheLargestHeightThatFits) {
@@ -103,7 +103,7 @@ TEST(DesignMaker, AToyTooTallForThePrinterFailsWithTheLargestHeightThatFits) {
   }
 }
 
-// Item 2: a file in µm read as mm is 86 m across: the warning names --units um, and the
+// A file in µm read as mm is 86 m across: the warning names --units um, and the
 // design stops before any design work (exit 5: it does not fit), never running out of memory.
 TEST(DesignMaker, AFileInMicrometresIsCaughtAtOnceAndTheUnitsAreNamed) {
   test::TempDir dir;
@@ -113,7 +113,7 @@ TEST(DesignMaker, AFileInMicrometresIsCaughtAtOnceAndTheUnitsAreNamed) {
   EXPECT_TRUE(std::regex_search(r.err, std::regex("--units um makes it 8[56] mm"))) << r.err;
 }
 
-// Item 2: on a printer large enough to take it, the same model is refused by the work bound
+// On a printer large enough to take it, the same model is refused by the work bound
 // (exit 3, the limit named) before the lattice is allocated: 5e9 points would take over
 // 100 GB.
 TEST(DesignMaker, WorkIsBoundedBeforeItStarts) {
@@ -129,7 +129,7 @@ TEST(DesignMaker, WorkIsBoundedBeforeItStarts) {
   EXPECT_NE(r.err.find("warning: the model is 17"), std::string::npos) << r.err;
 }
 
-// Item 6: a mesh in metres read as mm is 0.08 mm tall; the error is about its size and
+// A mesh in metres read as mm is 0.08 mm tall; the error is about its size and
 // units, not about --cut-height, which the user did not give.
 TEST(DesignMaker, ATinyModelIsNotBlamedOnAnOptionTheUserDidNotGive) {
   test::TempDir dir;
@@ -140,7 +140,7 @@ TEST(DesignMaker, ATinyModelIsNotBlamedOnAnOptionTheUserDidNotGive) {
   EXPECT_NE(r.err.find("--units"), std::string::npos) << r.err;
 }
 
-// Items 4 and 5: Spot at 10 mm balances on paper but rights itself in few simulated prints:
+// Spot at 10 mm balances on paper but rights itself in few simulated prints:
 // exit 5 with what to change, the report's heading says the same in red, and no printable
 // file is written.
 TEST(DesignMaker, ADesignBelowTheSuccessShareExitsFiveAndWritesNothingPrintable) {
@@ -169,7 +169,7 @@ TEST(DesignMaker, ADesignBelowTheSuccessShareExitsFiveAndWritesNothingPrintable)
   }
 }
 
-// Item 5: a second design into the same folder leaves none of the first one's region files,
+// A second design into the same folder leaves none of the first one's region files,
 // and keeps a file of the user's.
 TEST(DesignMaker, ARedesignRemovesTheOldDesignsFilesAndOnlyThose) {
   test::TempDir dir;
@@ -195,7 +195,7 @@ TEST(DesignMaker, ARedesignRemovesTheOldDesignsFilesAndOnlyThose) {
   EXPECT_NE(first["regions"].dump(), second["regions"].dump()) << "the designs should differ";
 }
 
-// Item 6: every option is checked before the work: an unknown slicer is exit 2 at once.
+// Every option is checked before the work: an unknown slicer is exit 2 at once.
 TEST(DesignMaker, AnUnknownSlicerIsRefusedBeforeAnyWork) {
   test::TempDir dir;
   const test::CommandResult r =
@@ -241,7 +241,7 @@ TEST(DesignMaker, AnUnknownPrinterListsPrintersOnly) {
   EXPECT_EQ(r.err.find("usb_ids"), std::string::npos) << r.err;
 }
 
-// Item 6: Spot stands on its feet with --up +y; turned by the default +z it lies on its side
+// Spot stands on its feet with --up +y; turned by the default +z it lies on its side
 // and would tip over: the warning says so and names +y.
 TEST(DesignMaker, AModelOnItsSideIsToldAndTheLikelyUpAxisNamed) {
   test::TempDir dir;
@@ -254,7 +254,7 @@ TEST(DesignMaker, AModelOnItsSideIsToldAndTheLikelyUpAxisNamed) {
   EXPECT_EQ(feet.err.find("tip over"), std::string::npos) << feet.err;
 }
 
-// Item 8: the user's config file sets the default printer; an option still wins; a broken file
+// The user's config file sets the default printer; an option still wins; a broken file
 // is a clear error naming it.
 TEST(DesignMaker, TheConfigFileSetsDefaultsAndTheCommandLineWins) {
   test::TempDir dir;
@@ -277,7 +277,7 @@ TEST(DesignMaker, TheConfigFileSetsDefaultsAndTheCommandLineWins) {
   EXPECT_NE(bad.err.find("printr"), std::string::npos) << bad.err;
 }
 
-// Item 7: the summary leads with what a maker needs; the physics is behind --verbose.
+// The summary leads with what a maker needs; the physics is behind --verbose.
 TEST(DesignMaker, TheSummaryLeadsWithHeightPartsAndFilament) {
   test::TempDir dir;
   const test::CommandResult r = design_upright(kSpot, dir.file("o"), {"--height", "60", "-q"});
@@ -305,7 +305,7 @@ TEST(DesignMaker, TheSummaryLeadsWithHeightPartsAndFilament) {
   EXPECT_NE(v.out.find("barrier"), std::string::npos) << v.out;
 }
 
-// Item 11: a 3MF with modifier volumes as input, as rolypoly writes it and as the real
+// A 3MF with modifier volumes as input, as rolypoly writes it and as the real
 // PrusaSlicer saves it again: only the model parts are read, and the user is told.
 TEST(DesignMaker, A3mfWithModifiersIsReadAsItsModelPartsOnly) {
   test::TempDir dir;

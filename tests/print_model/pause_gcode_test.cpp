@@ -1,4 +1,4 @@
-// The printer profile's pause command for a weight pocket (issue 4, item 3).
+// The printer profile's pause command for a weight pocket (README "A weight in the base").
 #include <gtest/gtest.h>
 
 #include <filesystem>
