@@ -29,6 +29,13 @@ endif()
 add_compile_options(-ffp-contract=off -Wall -Wextra -Wno-psabi)
 if(ROLYPOLY_WERROR)
   add_compile_options(-Werror)
+  # GCC 12 warns from inside libstdc++'s and fmt's headers once their code is inlined into ours
+  # at -O3, about accesses that cannot happen: -Wrestrict on std::string's operator+ (GCC bug
+  # 105329) and -Wstringop-overflow on fmt 9's fill_t (fmtlib/fmt#3334; GCC's meta-bug of bogus
+  # -Wstringop-overflow warnings is 88443). They stay warnings; every other warning is an error.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12)
+    add_compile_options(-Wno-error=restrict -Wno-error=stringop-overflow)
+  endif()
 endif()
 if(ROLYPOLY_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
