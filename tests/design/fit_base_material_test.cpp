@@ -21,7 +21,7 @@ struct TwoMaterials {
   UpperPart upper;  // upper.density_g_cm3: U's
   double base_g_cm3;
   BaseLimits limits{.max_radius_mm = 100.0, .max_total_height_mm = 200.0};
-  BaseWeights weights;
+  BaseWeights weights{};
 
   double base_mass(double a, double r) const {
     return 0.5 * base_g_cm3 * 1e-3 * std::numbers::pi * a * std::pow(r, 4);
