@@ -3,12 +3,13 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <numbers>
 #include <unordered_map>
 
 namespace rolypoly::analysis {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+constexpr double kDeg = std::numbers::pi / 180.0;
 
 double stall_estimate_deg(double facet_deg, double R, double c) {
   const double gap = std::abs(R - c);

@@ -3,27 +3,28 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <numbers>
 
 #include "analysis/tilt.h"
 
 namespace rolypoly::analysis {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+constexpr double kDeg = std::numbers::pi / 180.0;
 
 // h, h′, h″ over θ ∈ [−π, π), periodic, tabulated and linearly interpolated.
 class Profile {
  public:
   Profile(const ToyModel& model, const ConvexHull& hull, double azimuth_rad, double step_rad,
           double sigma_rad) {
-    n_ = static_cast<int>(std::lround(2 * M_PI / step_rad));
-    step_ = 2 * M_PI / n_;
+    n_ = static_cast<int>(std::lround(2 * std::numbers::pi / step_rad));
+    step_ = 2 * std::numbers::pi / n_;
     std::vector<double> raw(n_);
     std::uint32_t hint = support(hull, Vec3(0, 0, -1), model.whole.center_of_mass_mm, 0).vertex;
     for (int k = 0; k < n_; ++k) {
-      const double theta = -M_PI + k * step_;
+      const double theta = -std::numbers::pi + k * step_;
       const double tilt = std::abs(theta);
-      const double az = theta >= 0 ? azimuth_rad : azimuth_rad + M_PI;
+      const double az = theta >= 0 ? azimuth_rad : azimuth_rad + std::numbers::pi;
       const Support s =
           support(hull, down_direction(tilt, az), model.whole.center_of_mass_mm, hint);
       hint = s.vertex;
@@ -56,7 +57,7 @@ class Profile {
     double h, d1, d2;
   };
   Value at(double theta) const {
-    const double u = (theta + M_PI) / step_;
+    const double u = (theta + std::numbers::pi) / step_;
     const double fl = std::floor(u);
     const double f = u - fl;
     const int k0 = wrap(static_cast<long>(fl)), k1 = wrap(k0 + 1);
@@ -79,7 +80,7 @@ class Profile {
     const double hl = h_[wrap(k - 1)], h0 = h_[k], hr = h_[wrap(k + 1)];
     const double den = hl - 2 * h0 + hr;
     const double off = den > 0 ? 0.5 * (hl - hr) / den : 0.0;
-    return -M_PI + (k + std::clamp(off, -0.5, 0.5)) * step_;
+    return -std::numbers::pi + (k + std::clamp(off, -0.5, 0.5)) * step_;
   }
 
  private:
@@ -108,10 +109,11 @@ Rocking simulate_rocking(const ToyModel& model, const ConvexHull& hull, const Ro
   const Profile::Value at_rest = p.at(rest);
   const double j0 = inertia(at_rest);
   const double k0 = m * g * at_rest.d2;
-  if (k0 > 0) out.linear_period_s = 2 * M_PI * std::sqrt(j0 / k0);
+  if (k0 > 0) out.linear_period_s = 2 * std::numbers::pi * std::sqrt(j0 / k0);
   const double c = model.whole.center_of_mass_mm.z();
   const double R = design::righting_height_mm(model.base);
-  if (R > c) out.formula_period_s = 2 * M_PI * std::sqrt((ic + m * c * c) / (m * g * (R - c)));
+  if (R > c)
+    out.formula_period_s = 2 * std::numbers::pi * std::sqrt((ic + m * c * c) / (m * g * (R - c)));
   out.damping_g_mm2_s = 2 * s.damping_ratio * std::sqrt(j0 * std::abs(k0));
 
   // The push: the kinetic energy that would carry it (undamped) to rest + push_tilt.
@@ -144,8 +146,8 @@ Rocking simulate_rocking(const ToyModel& model, const ConvexHull& hull, const Ro
     const double prev = th;
     th += h / 6 * (k1t + 2 * k2t + 2 * k3t + k4t);
     w += h / 6 * (k1w + 2 * k2w + 2 * k3w + k4w);
-    if (th > M_PI) th -= 2 * M_PI;
-    if (th < -M_PI) th += 2 * M_PI;
+    if (th > std::numbers::pi) th -= 2 * std::numbers::pi;
+    if (th < -std::numbers::pi) th += 2 * std::numbers::pi;
     t = i * h;
     // Upward crossings of the rest tilt, interpolated within the step.
     if (prev < rest && th >= rest && std::abs(th - prev) < 1.0)

@@ -5,13 +5,14 @@
 #include <cassert>
 #include <cmath>
 #include <functional>
+#include <numbers>
 
 #include "optimize_1d.h"
 
 namespace rolypoly::analysis {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+constexpr double kDeg = std::numbers::pi / 180.0;
 
 // h along one meridian, remembering the last support vertex so that nearby queries walk
 // only a few steps.
@@ -188,13 +189,13 @@ TiltAnalysis analyse_tilt(const ToyModel& model, const ConvexHull& hull,
 
   std::uint32_t hint = bottom.vertex;
   auto h = [&](const Vec2& t) {
-    const double tilt = std::min(t.norm(), M_PI);
+    const double tilt = std::min(t.norm(), std::numbers::pi);
     const Support s = support(hull, down_direction(tilt, std::atan2(t.y(), t.x())), cm, hint);
     hint = s.vertex;
     return s.value;
   };
   const Vec2 rest = descend_from_upright(h, 0.5 * kDeg);
-  a.rest_tilt_deg = std::min(rest.norm(), M_PI) / kDeg;
+  a.rest_tilt_deg = std::min(rest.norm(), std::numbers::pi) / kDeg;
   a.rest_azimuth_deg = std::fmod(std::atan2(rest.y(), rest.x()) / kDeg + 360.0, 360.0);
   a.rest_height_mm = h(rest);
   a.upright = a.rest_tilt_deg < settings.upright_limit_deg;

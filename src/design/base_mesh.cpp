@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <numbers>
 
 #include "design/upper_part.h"
 #include "mesh/triangulate_polygon.h"
@@ -16,14 +17,15 @@ Result<mesh::TriangleMesh> base_mesh(const BaseShape& shape, const std::optional
   const double a = shape.a_per_mm, r = shape.radius_mm, h = shape.height_mm();
   const double rim_slope = std::atan(2 * a * r);
   const int rings = std::max(
-      8, static_cast<int>(std::ceil(rim_slope / (tess.max_facet_angle_deg * M_PI / 180.0))));
+      8, static_cast<int>(
+             std::ceil(rim_slope / (tess.max_facet_angle_deg * std::numbers::pi / 180.0))));
   const int n = tess.slices;
   mesh::TriangleMesh m;
   m.vertices.emplace_back(0, 0, 0);
   for (int j = 1; j <= rings; ++j) {
     const double rho = j == rings ? r : std::tan(rim_slope * j / rings) / (2 * a);
     for (int i = 0; i < n; ++i) {
-      const double t = 2 * M_PI * i / n;
+      const double t = 2 * std::numbers::pi * i / n;
       m.vertices.emplace_back(rho * std::cos(t), rho * std::sin(t), a * rho * rho);
     }
   }

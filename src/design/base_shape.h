@@ -1,6 +1,6 @@
 #pragma once
 // The base L: a solid paraboloid of revolution z = a(x² + y²), 0 ≤ z ≤ a r², vertex at the
-// origin (DESIGN.md, "Parts and frame"). Closed forms of the paper's §3.1–3.2.
+// origin (docs/design.md, "Parts and frame"). Closed forms of the paper's §3.1–3.2.
 
 namespace rolypoly::design {
 

@@ -9,7 +9,7 @@
 
 namespace rolypoly::design {
 
-// What Phase 2 needs to know of U (DESIGN.md, "Parts and frame").
+// What Phase 2 needs to know of U (docs/design.md, "Parts and frame").
 struct UpperPart {
   double mass_g = 0.0;                       // m_U, everything that sits on L's top
   double centroid_above_interface_mm = 0.0;  // c_U⁰, U's centre of mass above its flat bottom

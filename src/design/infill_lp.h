@@ -1,5 +1,5 @@
 #pragma once
-// Phase 1 of the design (DESIGN.md, "What replaces the paper's carving"): the real infill
+// Phase 1 of the design (docs/design.md, "What replaces the paper's carving"): the real infill
 // volume fraction of every region of U, chosen by a linear program so that the whole toy's
 // centre of mass is on the axis and as low as possible. Pure function: no I/O.
 

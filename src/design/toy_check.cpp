@@ -1,6 +1,7 @@
 #include "design/toy_check.h"
 
 #include <cmath>
+#include <numbers>
 
 namespace rolypoly::design {
 
@@ -16,8 +17,8 @@ ToyCheck check_toy(const mass::Moments& upper_mass, const mass::Moments& base_ma
   c.margin_mm = c.righting_height_mm - cm;
   c.margin_ratio = 2 * a * cm;
   c.off_axis_mm = c.whole.center_of_mass_mm.head<2>().norm();
-  // DESIGN.md: a sideways offset x0 leans the toy by about x0 / (R − c_M).
-  const double to_deg = 180.0 / M_PI;
+  // docs/design.md: a sideways offset x0 leans the toy by about x0 / (R − c_M).
+  const double to_deg = 180.0 / std::numbers::pi;
   if (c.margin_mm > 0) {
     c.lean_deg = std::atan(c.off_axis_mm / c.margin_mm) * to_deg;
     c.lean_per_0_1mm_deg = std::atan(0.1 / c.margin_mm) * to_deg;

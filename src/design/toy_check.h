@@ -1,6 +1,6 @@
 #pragma once
-// Verification of the final toy from its actual meshes and densities (issue 6, item 8):
-// what the report says about why it rights itself.
+// Verification of the final toy from its actual meshes and densities (docs/design.md, "Checks of
+// the whole toy"): what the report says about why it rights itself.
 
 #include "design/base_shape.h"
 #include "mass/mass_properties.h"

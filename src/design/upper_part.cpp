@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include <fmt/core.h>
 
@@ -86,7 +87,7 @@ double default_cut_height_mm(double model_height_mm) {
 std::vector<Vec2> circle_points(const Vec2& c, double radius, int segments) {
   std::vector<Vec2> pts;
   for (int i = 0; i < segments; ++i) {
-    const double t = 2.0 * M_PI * i / segments;
+    const double t = 2.0 * std::numbers::pi * i / segments;
     pts.emplace_back(c.x() + radius * std::cos(t), c.y() + radius * std::sin(t));
   }
   return pts;

@@ -1,5 +1,5 @@
 #pragma once
-// Preparing U (DESIGN.md, "Parts and frame"): its bottom cut flat at the interface, the
+// Preparing U (docs/design.md, "Parts and frame"): its bottom cut flat at the interface, the
 // axis through the footprint, the footprint radius r_u, and the alignment socket that
 // takes the base's peg.
 

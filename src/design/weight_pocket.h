@@ -1,7 +1,7 @@
 #pragma once
-// An optional weight in the base L (issue 4, item 3): a steel ball or a stack of coins in a
-// cylindrical cavity on the axis, dropped in during a pause of the print. The weight lowers
-// the centre of mass more than any infill can: steel is six times as dense as PLA.
+// An optional weight in the base L (README, "A weight in the base"): a steel ball or a stack of
+// coins in a cylindrical cavity on the axis, dropped in during a pause of the print. The weight
+// lowers the centre of mass more than any infill can: steel is six times as dense as PLA.
 //
 // The cavity is a cylinder on the axis, the weight's size plus a print clearance, placed as
 // low in L as a wall of at least `wall_mm` to L's dome allows. When upright, the weight

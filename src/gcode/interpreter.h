@@ -3,12 +3,12 @@
 // much filament has been pushed, and what the slicer says it is printing. It turns moves
 // into straight deposits for a sink, and keeps retractions, primes and wipes apart.
 //
-// Conventions (shared/SLICERS.md): M82/M83; G90/G91 with Marlin's rule that G90/G91 set
-// E too and a later M82/M83 overrides; G92 on E and on the axes (positions are reported in
-// the frame before any G92, so a G92 X0 does not move the print); G28 homes to 0;
-// G20/G21; G17/G18/G19 arc planes; G2/G3 with I/J/K or R (Marlin's construction, P extra
-// turns), cut into chords within a tolerance; G10/G11 firmware retraction (net zero);
-// negative E on a moving segment is a wipe; M200 D/S volumetric E; feature labels
+// Conventions (docs/slicers.md, "What a mass-measuring G-code reader must handle"): M82/M83;
+// G90/G91 with Marlin's rule that G90/G91 set E too and a later M82/M83 overrides; G92 on E and on
+// the axes (positions are reported in the frame before any G92, so a G92 X0 does not move the
+// print); G28 homes to 0; G20/G21; G17/G18/G19 arc planes; G2/G3 with I/J/K or R (Marlin's
+// construction, P extra turns), cut into chords within a tolerance; G10/G11 firmware retraction
+// (net zero); negative E on a moving segment is a wipe; M200 D/S volumetric E; feature labels
 // (;TYPE:, ; FEATURE:, ; feature), object labels (; printing object, ;MESH:,
 // M486 S, EXCLUDE_OBJECT_START/END), layer markers, time estimates, footers and the
 // trailing config of PrusaSlicer/OrcaSlicer.

@@ -15,7 +15,7 @@ namespace rolypoly::gcode {
 namespace {
 
 // Raw sums in E units about a local origin: e, e·m, e·(m mᵀ + d dᵀ/12). Plain doubles in
-// blocks, folded into Kahan-compensated totals (STYLE.md, Numerics).
+// blocks, folded into Kahan-compensated totals (docs/style.md, "Numerics").
 class RawSums {
  public:
   void add(double e, const Vec3& m, const Vec3& d) {

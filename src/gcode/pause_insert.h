@@ -1,8 +1,8 @@
 #pragma once
-// A pause in the G-code at the layer that closes a weight pocket (issue 4, item 3): the
-// printer stops before printing the first layer above the cavity's roof, the user drops
-// the weight in, and resumes. Moving the head away is the firmware's part of M601/M600;
-// for M0/M1 (and M25, M226) an M117 message says what to do.
+// A pause in the G-code at the layer that closes a weight pocket (README, "A weight in the base"):
+// the printer stops before printing the first layer above the cavity's roof, the user drops the
+// weight in, and resumes. Moving the head away is the firmware's part of M601/M600; for M0/M1 (and
+// M25, M226) an M117 message says what to do.
 //
 // Streams line by line (constant memory apart from the lines of one layer start it holds
 // while looking for that layer's z). Layers are recognised as the slicers mark them

@@ -1,7 +1,8 @@
 #pragma once
 // How much to scale the sparse infill of each design cell of U so that the printed toy's
 // centre of mass comes back onto the axis and under a height, changing as little material
-// as possible and no cell by more than ±max_change (issue 4: ±15 %, never walls or skins).
+// as possible and no cell by more than ±max_change (README, "Inside the slicer": ±15 %, never walls
+// or skins).
 //
 // With d_c = s_c − 1, cell c's deposit w_c (g) and first moment g_c (g·mm, toy frame), the
 // toy's mass and moment become M + Σ d_c w_c and F + Σ d_c g_c. One LP:

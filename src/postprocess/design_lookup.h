@@ -1,7 +1,8 @@
 #pragma once
 // Which design.json a G-code file belongs to, when a slicer runs us as its post-processing
-// script and tells us nothing but the G-code's path (shared/SLICERS.md): PrusaSlicer's GUI
-// hands over a temporary copy, and names the real output in SLIC3R_PP_OUTPUT_NAME.
+// script and tells us nothing but the G-code's path (docs/slicers.md, "Post-processing scripts"):
+// PrusaSlicer's GUI hands over a temporary copy, and names the real output in
+// SLIC3R_PP_OUTPUT_NAME.
 
 #include <filesystem>
 #include <string>

@@ -1,7 +1,7 @@
 #pragma once
-// `rolypoly postprocess` (issue 4): what a slicer's post-processing hook runs on every
-// export. It measures the G-code against its design (verify: the parts found in the G-code,
-// every deposit attributed to the part under the nozzle), corrects the sparse infill per
+// `rolypoly postprocess` (README, "Inside the slicer"): what a slicer's post-processing hook runs
+// on every export. It measures the G-code against its design (verify: the parts found in the
+// G-code, every deposit attributed to the part under the nozzle), corrects the sparse infill per
 // design cell when the printed centre of mass misses the axis or sits too high, measures the
 // corrected file again by the same attribution and keeps the correction only if the toy came
 // closer to the axis and no higher, writes a report into the header and replaces the file

@@ -1,7 +1,7 @@
 #pragma once
-// The weight pocket's pause in `rolypoly postprocess` (issue 4, item 3): when the design has a
-// pocket, the pause (gcode/pause_insert.h) goes into the G-code before it is measured and
-// reported, so that the report's body hash covers it and a second run changes nothing.
+// The weight pocket's pause in `rolypoly postprocess` (README, "A weight in the base"): when the
+// design has a pocket, the pause (gcode/pause_insert.h) goes into the G-code before it is measured
+// and reported, so that the report's body hash covers it and a second run changes nothing.
 //
 // The pause is put into a hidden copy beside the file; postprocess runs on the copy, and the
 // copy replaces the file (one rename) only when postprocess wrote it. On any failure, a

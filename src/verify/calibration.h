@@ -1,8 +1,8 @@
 #pragma once
-// Measured-density profiles (issue 7, item 5): what volume fraction a slicer's nominal
-// infill % really deposits. A calibration cube of side s, sliced with p perimeters of line
-// width w and t top / b bottom layers of height l, has the interior that sparse infill
-// fills, (s − 2pw)² (s − (t + b) l): the same shell model the design uses
+// Measured-density profiles (docs/print-model.md, "Measured-density profiles"): what volume
+// fraction a slicer's nominal infill % really deposits. A calibration cube of side s, sliced with p
+// perimeters of line width w and t top / b bottom layers of height l, has the interior that sparse
+// infill fills, (s − 2pw)² (s − (t + b) l): the same shell model the design uses
 // (print_model::PrintProfile). Its measured fraction is the G-code's sparse-infill volume
 // over that interior, or, from a weighed cube, (mass / ρ − shell volume) over it.
 

@@ -1,10 +1,10 @@
 #pragma once
-// Closing the loop with a real slicer (issue 4, item 5): the design's shell model is a
-// stand-in for what the slicer really lays (perimeters, skins, solid infill in thin parts),
-// so after slicing, the material the G-code deposits in each design cell is measured and
-// Phase 1 is solved again with it: per cell, the measured material minus its sparse infill
-// is fixed, and the sparse infill scales with the cell's new fraction. The base (a, r) and
-// U's place stay, so the meshes and the plate do not change; only densities do.
+// Closing the loop with a real slicer (README, "Fitting the infill to your slicer"): the design's
+// shell model is a stand-in for what the slicer really lays (perimeters, skins, solid infill in
+// thin parts), so after slicing, the material the G-code deposits in each design cell is measured
+// and Phase 1 is solved again with it: per cell, the measured material minus its sparse infill is
+// fixed, and the sparse infill scales with the cell's new fraction. The base (a, r) and U's place
+// stay, so the meshes and the plate do not change; only densities do.
 
 #include <filesystem>
 #include <string>

@@ -1,4 +1,4 @@
-// Regression (issue 5): a comment that is exactly a known prefix must not read past it.
+// Regression: a comment that is exactly a known prefix must not read past it.
 #include <gtest/gtest.h>
 
 #include "gcode/measure.h"

@@ -72,8 +72,8 @@ class VerifySlicers : public ::testing::Test {
     return gcode_[name] = r.exit_code == 0 ? out : "";
   }
   static const std::string& defaults() { return prusa("defaults", {"--dont-arrange"}); }
-  // The trap of docs/SLICERS.md: with object labels, the retraction that ends one object is
-  // written after the next object's label.
+  // The trap of docs/slicers.md ("Traps found with the real slicers"): with object labels, the
+  // retraction that ends one object is written after the next object's label.
   static const std::string& labelled() {
     return prusa("labelled", {"--dont-arrange", "--gcode-label-objects"});
   }
