@@ -171,24 +171,10 @@ bool ValidationReport::has_unrepaired(DefectKind kind) const {
                      [kind](const Defect& d) { return d.kind == kind && !d.repaired; });
 }
 
-ValidatedMesh validate_and_repair(TriangleMesh soup, const ValidationOptions& options,
-                                  const ProgressFn& progress) {
-  ValidatedMesh result;
-  ValidationReport& r = result.report;
-  r.input_triangles = soup.triangles.size();
-  report_progress(progress, "validating", 0.0);
+namespace {
 
-  // Corners are numbered 3 t + c in 32 bits.
-  if (soup.triangles.size() > kMaxTriangles) {
-    r.reason = fmt::format(
-        "The mesh has {} triangles, more than the {} this tool handles; simplify it first "
-        "(e.g. Blender's Decimate modifier or MeshLab's quadric edge collapse).",
-        soup.triangles.size(), kMaxTriangles);
-    report_progress(progress, "validating", 1.0);
-    return result;
-  }
-
-  // 1. Triangles must index existing, finite vertices.
+// 1. Triangles must index existing, finite vertices: which ones are used.
+std::vector<std::uint8_t> usable_triangles(const TriangleMesh& soup, ValidationReport& r) {
   const std::size_t nv = soup.vertices.size();
   std::vector<std::uint8_t> finite(nv);
   for (std::size_t v = 0; v < nv; ++v) finite[v] = soup.vertices[v].allFinite();
@@ -204,17 +190,28 @@ ValidatedMesh validate_and_repair(TriangleMesh soup, const ValidationOptions& op
     r.repairs.push_back(fmt::format("removed {} with non-finite or missing vertices",
                                     plural(bad.size(), "triangle", "triangles")));
   }
+  return use;
+}
 
-  // 2. Weld.
-  WeldResult weld = weld_vertices(soup.vertices, soup.triangles, use, options.weld_tolerance_mm);
+// 2. The used triangles on welded vertices, each with the input triangle it came from.
+struct Welded {
+  WeldResult weld;
+  std::vector<Triangle> triangles;
+  std::vector<std::uint32_t> input;
+};
+
+Welded weld_soup(const TriangleMesh& soup, const std::vector<std::uint8_t>& use,
+                 double tolerance_mm, ValidationReport& r) {
+  Welded w{weld_vertices(soup.vertices, soup.triangles, use, tolerance_mm), {}, {}};
+  const WeldResult& weld = w.weld;
   if (weld.merged() > 0) {
     std::vector<std::uint32_t> merged;  // soup vertices that joined an earlier one
     std::vector<std::uint8_t> seen(weld.vertices.size(), 0);
-    for (std::uint32_t v = 0; v < nv && merged.size() < kPlacesShown; ++v) {
-      const std::uint32_t w = weld.remap[v];
-      if (w == kNoVertex) continue;
-      if (seen[w]) merged.push_back(v);
-      seen[w] = 1;
+    for (std::uint32_t v = 0; v < soup.vertices.size() && merged.size() < kPlacesShown; ++v) {
+      const std::uint32_t to = weld.remap[v];
+      if (to == kNoVertex) continue;
+      if (seen[to]) merged.push_back(v);
+      seen[to] = 1;
     }
     const std::string where = (weld.merged() == 1 ? "vertex " : "vertices ") +
                               list_indices(merged, weld.merged()) + " of the input";
@@ -222,17 +219,18 @@ ValidatedMesh validate_and_repair(TriangleMesh soup, const ValidationOptions& op
     r.repairs.push_back(
         fmt::format("welded {}", plural(weld.merged(), "duplicate vertex", "duplicate vertices")));
   }
-  std::vector<Triangle> welded;  // every used triangle, in welded numbering
-  std::vector<std::uint32_t> welded_input;
-  welded.reserve(soup.triangles.size());
+  w.triangles.reserve(soup.triangles.size());
   for (std::uint32_t t = 0; t < soup.triangles.size(); ++t) {
     if (!use[t]) continue;
     const Triangle& s = soup.triangles[t];
-    welded.push_back({weld.remap[s[0]], weld.remap[s[1]], weld.remap[s[2]]});
-    welded_input.push_back(t);
+    w.triangles.push_back({weld.remap[s[0]], weld.remap[s[1]], weld.remap[s[2]]});
+    w.input.push_back(t);
   }
-  soup = TriangleMesh{};  // release the soup's memory
-  const std::vector<Vec3>& vertices = weld.vertices;
+  return w;
+}
+
+// Places are printed to a precision that suits the model's size.
+PositionFormat position_format(const std::vector<Vec3>& vertices) {
   double extent = 0.0;
   if (!vertices.empty()) {
     Vec3 lo = vertices[0], hi = vertices[0];
@@ -242,75 +240,84 @@ ValidatedMesh validate_and_repair(TriangleMesh soup, const ValidationOptions& op
     }
     extent = (hi - lo).maxCoeff();
   }
-  const PositionFormat pos_format(extent);
-  report_progress(progress, "validating", 0.15);
+  return PositionFormat(extent);
+}
 
-  // 3. Drop degenerate and coincident triangles.
-  const std::vector<std::uint8_t> all(welded.size(), 1);
-  const CleanedTriangles cleaned = clean_triangles(vertices, welded, all);
+// 3. The triangles left after dropping degenerate and coincident ones.
+struct Kept {
+  CleanedTriangles cleaned;
+  std::vector<Triangle> triangles;
+  std::vector<std::uint32_t> input_of;  // kept triangle → input triangle
+};
+
+Kept drop_bad_triangles(const Welded& w, ValidationReport& r) {
+  const std::vector<std::uint8_t> all(w.triangles.size(), 1);
+  Kept k{clean_triangles(w.weld.vertices, w.triangles, all), {}, {}};
+  const CleanedTriangles& cleaned = k.cleaned;
   if (!cleaned.degenerate.empty()) {
-    const auto ids = to_input(cleaned.degenerate, welded_input);
+    const auto ids = to_input(cleaned.degenerate, w.input);
     r.defects.push_back({DefectKind::kDegenerateTriangle, ids.size(), list_triangles(ids), true});
     r.repairs.push_back(fmt::format(
         "removed {}", plural(ids.size(), "degenerate triangle", "degenerate triangles")));
   }
   if (!cleaned.duplicate.empty()) {
-    const auto ids = to_input(cleaned.duplicate, welded_input);
+    const auto ids = to_input(cleaned.duplicate, w.input);
     r.defects.push_back({DefectKind::kDuplicateTriangle, ids.size(), list_triangles(ids), true});
     r.repairs.push_back(fmt::format(
         "removed {}",
         plural(cleaned.removed_duplicates, "duplicate triangle", "duplicate triangles")));
   }
-  std::vector<Triangle> triangles;
-  std::vector<std::uint32_t> input_of;  // output triangle → input triangle
-  for (std::uint32_t t = 0; t < welded.size(); ++t) {
+  for (std::uint32_t t = 0; t < w.triangles.size(); ++t) {
     if (!cleaned.keep[t]) continue;
-    triangles.push_back(welded[t]);
-    input_of.push_back(welded_input[t]);
+    k.triangles.push_back(w.triangles[t]);
+    k.input_of.push_back(w.input[t]);
   }
-  report_progress(progress, "validating", 0.25);
+  return k;
+}
 
-  // 4. Topology, counted before the triangle repairs (what the input has) and after them
-  // (what is left).
-  const MeshTopology topo = analyse_topology(vertices.size(), triangles);
-  const bool removed_any = triangles.size() != welded.size();
-  std::size_t input_parts = topo.parts;
-  {
-    const MeshTopology before =
-        removed_any ? analyse_topology(vertices.size(), welded) : MeshTopology{};
-    const std::vector<Triangle>& before_triangles = removed_any ? welded : triangles;
-    const MeshTopology& b = removed_any ? before : topo;
-    input_parts = b.parts;
+// 4. Topology, counted before the triangle repairs (what the input has) and after them
+// (`topo`, what is left). Returns the input's shell count.
+std::size_t report_topology(const Welded& w, const Kept& k, const MeshTopology& topo,
+                            const PositionFormat& pos_format, ValidationReport& r) {
+  const std::vector<Vec3>& vertices = w.weld.vertices;
+  const bool removed_any = k.triangles.size() != w.triangles.size();
+  const MeshTopology before =
+      removed_any ? analyse_topology(vertices.size(), w.triangles) : MeshTopology{};
+  const std::vector<Triangle>& before_triangles = removed_any ? w.triangles : k.triangles;
+  const MeshTopology& b = removed_any ? before : topo;
 
-    const auto open_after = edge_keys(topo.boundary_edges, triangles);
-    const auto open_fixed = minus(edge_keys(b.boundary_edges, before_triangles), open_after);
-    add_split(r, DefectKind::kOpenBoundary, open_fixed.size(),
-              list_edges(open_fixed, vertices, pos_format), open_after.size(),
-              list_edges(open_after, vertices, pos_format));
+  const auto open_after = edge_keys(topo.boundary_edges, k.triangles);
+  const auto open_fixed = minus(edge_keys(b.boundary_edges, before_triangles), open_after);
+  add_split(r, DefectKind::kOpenBoundary, open_fixed.size(),
+            list_edges(open_fixed, vertices, pos_format), open_after.size(),
+            list_edges(open_after, vertices, pos_format));
 
-    const auto nm_after = edge_keys(topo.nonmanifold_edges, triangles);
-    const auto nm_fixed = minus(edge_keys(b.nonmanifold_edges, before_triangles), nm_after);
-    add_split(r, DefectKind::kNonManifoldEdge, nm_fixed.size(),
-              list_edges(nm_fixed, vertices, pos_format), nm_after.size(),
-              list_edges(nm_after, vertices, pos_format));
+  const auto nm_after = edge_keys(topo.nonmanifold_edges, k.triangles);
+  const auto nm_fixed = minus(edge_keys(b.nonmanifold_edges, before_triangles), nm_after);
+  add_split(r, DefectKind::kNonManifoldEdge, nm_fixed.size(),
+            list_edges(nm_fixed, vertices, pos_format), nm_after.size(),
+            list_edges(nm_after, vertices, pos_format));
 
-    const auto nmv_fixed = minus(b.nonmanifold_vertices, topo.nonmanifold_vertices);
-    add_split(r, DefectKind::kNonManifoldVertex, nmv_fixed.size(),
-              list_vertices(nmv_fixed, vertices, pos_format), topo.nonmanifold_vertices.size(),
-              list_vertices(topo.nonmanifold_vertices, vertices, pos_format));
-  }
-  report_progress(progress, "validating", 0.4);
+  const auto nmv_fixed = minus(b.nonmanifold_vertices, topo.nonmanifold_vertices);
+  add_split(r, DefectKind::kNonManifoldVertex, nmv_fixed.size(),
+            list_vertices(nmv_fixed, vertices, pos_format), topo.nonmanifold_vertices.size(),
+            list_vertices(topo.nonmanifold_vertices, vertices, pos_format));
+  return b.parts;
+}
 
-  // 5. Orientation and shells.
-  const OrientationResult orient = orient_shells(vertices, triangles, topo);
+// 5. Orientation made consistent and outward, and the shells.
+OrientationResult orient_and_report(const std::vector<Vec3>& vertices, Kept& k,
+                                    const MeshTopology& topo, std::size_t input_parts,
+                                    ValidationReport& r) {
+  OrientationResult orient = orient_shells(vertices, k.triangles, topo);
   if (!orient.reoriented.empty()) {
-    const auto ids = to_input(orient.reoriented, input_of);
+    const auto ids = to_input(orient.reoriented, k.input_of);
     r.defects.push_back(
         {DefectKind::kInconsistentOrientation, ids.size(), list_triangles(ids), true});
     r.repairs.push_back(fmt::format("reoriented {}", plural(ids.size(), "triangle", "triangles")));
   }
   if (orient.conflicting_edges > 0) {
-    const auto ids = to_input(orient.conflict_triangles, input_of);
+    const auto ids = to_input(orient.conflict_triangles, k.input_of);
     r.defects.push_back({DefectKind::kInconsistentOrientation, orient.conflicting_edges,
                          "non-orientable at " + list_triangles(ids), false});
   }
@@ -339,40 +346,46 @@ ValidatedMesh validate_and_repair(TriangleMesh soup, const ValidationOptions& op
     r.defects.push_back(
         {DefectKind::kSeveralShells, input_parts > 1 ? input_parts : r.shells, where, merged});
   }
-  report_progress(progress, "validating", 0.5);
+  return orient;
+}
 
-  // 6. Self-intersections of what is left.
+// 6. Self-intersections of what is left (coincident triangles, which step 3 removed, count
+// as repaired ones).
+SelfIntersections report_self_intersections(const ValidationOptions& options, const Welded& w,
+                                            const Kept& k, ValidationReport& r) {
   SelfIntersections crossings;
-  if (options.check_self_intersections && cleaned.coincident_pairs > 0) {
+  if (!options.check_self_intersections) return crossings;
+  const CleanedTriangles& cleaned = k.cleaned;
+  if (cleaned.coincident_pairs > 0) {
     std::string where = "coincident triangles ";
     for (std::size_t i = 0; i < cleaned.first_coincident.size() && i < kPlacesShown; ++i)
-      where +=
-          fmt::format("{}({}, {})", i ? ", " : "", welded_input[cleaned.first_coincident[i].first],
-                      welded_input[cleaned.first_coincident[i].second]);
+      where += fmt::format("{}({}, {})", i ? ", " : "", w.input[cleaned.first_coincident[i].first],
+                           w.input[cleaned.first_coincident[i].second]);
     if (cleaned.coincident_pairs > kPlacesShown)
       where += fmt::format(" and {} more", cleaned.coincident_pairs - kPlacesShown);
     r.defects.push_back({DefectKind::kSelfIntersection, cleaned.coincident_pairs, where, true});
   }
-  if (options.check_self_intersections && !triangles.empty()) {
-    crossings = find_self_intersections(vertices, triangles);
-    if (crossings.pairs > 0) {
-      std::string where = crossings.pairs == 1 ? "triangles " : "triangle pairs ";
-      for (std::size_t i = 0; i < crossings.first_pairs.size() && i < kPlacesShown; ++i) {
-        const std::uint32_t x = input_of[crossings.first_pairs[i].first];
-        const std::uint32_t y = input_of[crossings.first_pairs[i].second];
-        const std::uint32_t a = std::min(x, y), b = std::max(x, y);
-        where += fmt::format("{}({}, {})", i ? ", " : "", a, b);
-      }
-      if (crossings.pairs > kPlacesShown)
-        where += fmt::format(" and {} more", crossings.pairs - kPlacesShown);
-      r.defects.push_back({DefectKind::kSelfIntersection, crossings.pairs, where, false});
+  if (k.triangles.empty()) return crossings;
+  crossings = find_self_intersections(w.weld.vertices, k.triangles);
+  if (crossings.pairs > 0) {
+    std::string where = crossings.pairs == 1 ? "triangles " : "triangle pairs ";
+    for (std::size_t i = 0; i < crossings.first_pairs.size() && i < kPlacesShown; ++i) {
+      const std::uint32_t x = k.input_of[crossings.first_pairs[i].first];
+      const std::uint32_t y = k.input_of[crossings.first_pairs[i].second];
+      const std::uint32_t a = std::min(x, y), b = std::max(x, y);
+      where += fmt::format("{}({}, {})", i ? ", " : "", a, b);
     }
+    if (crossings.pairs > kPlacesShown)
+      where += fmt::format(" and {} more", crossings.pairs - kPlacesShown);
+    r.defects.push_back({DefectKind::kSelfIntersection, crossings.pairs, where, false});
   }
-  report_progress(progress, "validating", 0.95);
+  return crossings;
+}
 
-  // 7. The output keeps only referenced vertices, in order of first use.
+// 7. The output keeps only referenced vertices, in order of first use.
+TriangleMesh compact(const std::vector<Vec3>& vertices, const std::vector<Triangle>& triangles) {
   std::vector<std::uint32_t> out_index(vertices.size(), kNoVertex);
-  TriangleMesh& out = result.mesh;
+  TriangleMesh out;
   out.triangles.reserve(triangles.size());
   for (Triangle t : triangles) {
     for (std::uint32_t& v : t) {
@@ -384,14 +397,13 @@ ValidatedMesh validate_and_repair(TriangleMesh soup, const ValidationOptions& op
     }
     out.triangles.push_back(t);
   }
-  const std::size_t unused = weld.vertices.size() - out.vertices.size();
-  if (unused > 0)
-    r.repairs.push_back(
-        fmt::format("dropped {} no longer used", plural(unused, "vertex", "vertices")));
-  r.output_triangles = out.triangles.size();
-  r.output_vertices = out.vertices.size();
+  return out;
+}
 
-  // 8. Verdict.
+// 8. Verdict: a closed solid, or the reason it is not and what to do.
+void give_verdict(const MeshTopology& topo, const OrientationResult& orient,
+                  const SelfIntersections& crossings, const TriangleMesh& out,
+                  ValidationReport& r) {
   std::vector<std::string> fixes;
   if (topo.boundary_edges.size() > 0)
     fixes.push_back(fmt::format("close the {} (holes)", plural(topo.boundary_edges.size(),
@@ -421,6 +433,57 @@ ValidatedMesh validate_and_repair(TriangleMesh soup, const ValidationOptions& op
   } else {
     r.is_solid = true;
   }
+}
+
+}  // namespace
+
+ValidatedMesh validate_and_repair(TriangleMesh soup, const ValidationOptions& options,
+                                  const ProgressFn& progress) {
+  ValidatedMesh result;
+  ValidationReport& r = result.report;
+  r.input_triangles = soup.triangles.size();
+  report_progress(progress, "validating", 0.0);
+
+  // Corners are numbered 3 t + c in 32 bits.
+  if (soup.triangles.size() > kMaxTriangles) {
+    r.reason = fmt::format(
+        "The mesh has {} triangles, more than the {} this tool handles; simplify it first "
+        "(e.g. Blender's Decimate modifier or MeshLab's quadric edge collapse).",
+        soup.triangles.size(), kMaxTriangles);
+    report_progress(progress, "validating", 1.0);
+    return result;
+  }
+
+  const std::vector<std::uint8_t> use = usable_triangles(soup, r);
+  const Welded welded = weld_soup(soup, use, options.weld_tolerance_mm, r);
+  soup = TriangleMesh{};  // release the soup's memory
+  const std::vector<Vec3>& vertices = welded.weld.vertices;
+  const PositionFormat pos_format = position_format(vertices);
+  report_progress(progress, "validating", 0.15);
+
+  Kept kept = drop_bad_triangles(welded, r);
+  report_progress(progress, "validating", 0.25);
+
+  const MeshTopology topo = analyse_topology(vertices.size(), kept.triangles);
+  const std::size_t input_parts = report_topology(welded, kept, topo, pos_format, r);
+  report_progress(progress, "validating", 0.4);
+
+  const OrientationResult orient = orient_and_report(vertices, kept, topo, input_parts, r);
+  report_progress(progress, "validating", 0.5);
+
+  const SelfIntersections crossings = report_self_intersections(options, welded, kept, r);
+  report_progress(progress, "validating", 0.95);
+
+  result.mesh = compact(vertices, kept.triangles);
+  const TriangleMesh& out = result.mesh;
+  const std::size_t unused = vertices.size() - out.vertices.size();
+  if (unused > 0)
+    r.repairs.push_back(
+        fmt::format("dropped {} no longer used", plural(unused, "vertex", "vertices")));
+  r.output_triangles = out.triangles.size();
+  r.output_vertices = out.vertices.size();
+
+  give_verdict(topo, orient, crossings, out, r);
   report_progress(progress, "validating", 1.0);
   return result;
 }
