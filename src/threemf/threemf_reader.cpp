@@ -56,12 +56,6 @@ struct Affine {
   }
 };
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (mesh::detail::is_blank(s.front()) || s.front() == '\n')) s.remove_prefix(1);
-  while (!s.empty() && (mesh::detail::is_blank(s.back()) || s.back() == '\n')) s.remove_suffix(1);
-  return s;
-}
-
 // The element names of one part, with the prefix its root uses for the core namespace.
 struct Names {
   explicit Names(std::string prefix)
