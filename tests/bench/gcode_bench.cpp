@@ -8,8 +8,9 @@
 // the G-code checked) side by side with `wc -l` on the same cached file, in one run (best of
 // three each), and prints the ratios of wall-clock times (docs/gcode_attribution.md: at most 4,
 // on a quiet machine) and of CPU times (the work, which a shared machine does not change). verify
-// needs a design: the bunny's toy (rolypoly design at 150 mm, its toy.3mf sliced by prusa-slicer;
-// about 52 MB), made once in the cache (a few minutes).
+// needs a design: the bunny's toy (rolypoly design at 130 mm, its toy.3mf sliced by prusa-slicer;
+// about 37 MB), made once in the cache (a few minutes). At 150 mm the toy's parts side by side
+// no longer fit the MK3S bed (271.7 × 114.1 mm of 250 × 210 mm): the design refuses it.
 //
 // The G-code is made on the first run (prusa-slicer, about a minute) and cached in
 // $ROLYPOLY_BENCH_CACHE, else in bench_cache/ beside the binary.
@@ -185,7 +186,8 @@ BENCHMARK(BM_GCodeMeasureBunny150mmFourTimes)
     ->Iterations(1)
     ->UseRealTime();
 
-// The bunny's toy: designed at 150 mm and sliced from its toy.3mf, cached.
+// The bunny's toy: designed at 130 mm (the tallest that fits the MK3S is about 133 mm) and sliced
+// from its toy.3mf, cached.
 struct ToyInput {
   std::optional<fs::path> gcode, design;
   std::string why_not;
@@ -193,7 +195,7 @@ struct ToyInput {
 
 const ToyInput& bunny_toy() {
   static const ToyInput input = []() -> ToyInput {
-    const fs::path folder = cache_dir() / "bunny_toy_150mm";
+    const fs::path folder = cache_dir() / "bunny_toy_130mm";
     const fs::path gcode = folder / "toy.gcode";
     // A cached toy of an older design.json format is designed again.
     if (fs::exists(gcode) && verify::load_design(folder / "design.json"))
@@ -207,7 +209,7 @@ const ToyInput& bunny_toy() {
     std::fprintf(stderr, "designing and slicing the bunny's toy into %s (a few minutes)\n",
                  folder.c_str());
     const std::string design = std::string(ROLYPOLY_CLI_PATH) + " design " +
-                               shell_quoted(kBunny.string()) + " --up +y --height 150 -o " +
+                               shell_quoted(kBunny.string()) + " --up +y --height 130 -o " +
                                shell_quoted(folder.string()) + " --profiles " +
                                shell_quoted(std::string(ROLYPOLY_SOURCE_DIR) + "/profiles") +
                                " -q >" + shell_quoted(log.string()) + " 2>&1";
