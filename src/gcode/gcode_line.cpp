@@ -2,6 +2,7 @@
 
 #include <fast_float/fast_float.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "core/text.h"
@@ -10,6 +11,8 @@ namespace rolypoly::gcode {
 namespace {
 
 bool is_digit(char c) { return c >= '0' && c <= '9'; }
+// The digit's value, or more than 9 for any other byte.
+unsigned digit_value(char c) { return static_cast<unsigned>(static_cast<unsigned char>(c)) - '0'; }
 bool is_upper(char c) { return c >= 'A' && c <= 'Z'; }
 bool is_lower(char c) { return c >= 'a' && c <= 'z'; }
 bool is_letter(char c) { return is_upper(c) || is_lower(c); }
@@ -63,36 +66,37 @@ struct Parser {
     }
   }
 
-  // [+-]? digits [. digits] with at least one digit; no exponent.
+  // [+-]? digits [. digits] with at least one digit; no exponent. The scan works on locals (not
+  // the members, which stores through `out` would make the compiler reload): it is the larger
+  // part of a line's parse.
   bool number(double& value) {
-    const std::size_t start = i;
+    const char* const b = s.data();
+    const std::size_t n = s.size();
+    std::size_t k = i;
     bool negative = false;
-    if (i < s.size() && (s[i] == '+' || s[i] == '-')) {
-      negative = s[i] == '-';
-      ++i;
+    if (k < n && (b[k] == '+' || b[k] == '-')) {
+      negative = b[k] == '-';
+      ++k;
     }
-    const std::size_t digits_start = i;
-    std::size_t digits = 0, fraction_digits = 0;
+    const std::size_t digits_start = k;
+    // At most 16 digits are taken here: a 16th leaves the fast path.
     std::uint64_t mantissa = 0;
-    while (i < s.size() && is_digit(s[i])) {
-      mantissa = mantissa * 10 + static_cast<unsigned>(s[i] - '0');
-      ++i, ++digits;
-      if (digits > 15) break;
-    }
-    if (digits <= 15 && i < s.size() && s[i] == '.') {
-      ++i;
-      while (i < s.size() && is_digit(s[i])) {
-        mantissa = mantissa * 10 + static_cast<unsigned>(s[i] - '0');
-        ++i, ++digits, ++fraction_digits;
-        if (digits > 15) break;
-      }
+    unsigned d = 0;
+    for (const std::size_t stop = std::min(n, k + 16); k < stop && (d = digit_value(b[k])) <= 9;
+         ++k)
+      mantissa = mantissa * 10 + d;
+    std::size_t digits = k - digits_start, fraction_digits = 0;
+    if (digits <= 15 && k < n && b[k] == '.') {
+      const std::size_t fraction_start = ++k;
+      for (const std::size_t stop = std::min(n, k + 16 - digits);
+           k < stop && (d = digit_value(b[k])) <= 9; ++k)
+        mantissa = mantissa * 10 + d;
+      fraction_digits = k - fraction_start;
+      digits += fraction_digits;
     }
     double v = 0.0;
-    if (digits <= 15 && (i >= s.size() || (!is_digit(s[i]) && s[i] != '.'))) {
-      if (digits == 0) {
-        i = start;
-        return false;
-      }
+    if (digits <= 15 && (k >= n || (!is_digit(b[k]) && b[k] != '.'))) {
+      if (digits == 0) return false;
       // Clinger's fast path: an integer below 2^53 divided by an exact power of ten is
       // correctly rounded (W. D. Clinger, "How to read floating point numbers accurately",
       // PLDI 1990).
@@ -101,23 +105,18 @@ struct Parser {
       v = static_cast<double>(mantissa) / kPow10[fraction_digits];
     } else {
       // Long numbers: finish the scan and let fast_float round them.
-      while (i < s.size() && is_digit(s[i])) ++i;
-      if (i < s.size() && s[i] == '.') {
-        ++i;
-        while (i < s.size() && is_digit(s[i])) ++i;
+      while (k < n && is_digit(b[k])) ++k;
+      if (k < n && b[k] == '.') {
+        ++k;
+        while (k < n && is_digit(b[k])) ++k;
       }
-      const auto r = fast_float::from_chars(s.data() + digits_start, s.data() + i, v,
-                                            fast_float::chars_format::fixed);
-      if (r.ptr != s.data() + i) {
-        i = start;
-        return false;
-      }
+      const auto r =
+          fast_float::from_chars(b + digits_start, b + k, v, fast_float::chars_format::fixed);
+      if (r.ptr != b + k) return false;
     }
-    if (!(v <= kMaxMagnitude)) {
-      i = start;
-      return false;
-    }
+    if (!(v <= kMaxMagnitude)) return false;
     value = negative ? -v : v;
+    i = k;
     return true;
   }
 
