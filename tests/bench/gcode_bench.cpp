@@ -29,6 +29,7 @@
 #include <optional>
 #include <string>
 
+#include "bench/bench_files.h"
 #include "gcode/measure.h"
 #include "verify/verify.h"
 
@@ -37,28 +38,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// ../shared/meshes, or the folder ROLYPOLY_MESHES names (a worktree's ../shared is not the
-// checkout's).
-fs::path bunny_path() {
-  if (const char* dir = std::getenv("ROLYPOLY_MESHES"); dir != nullptr && dir[0] != '\0')
-    return fs::path(dir) / "bunny_576k.stl";
-  return fs::path(ROLYPOLY_SHARED_MESHES_DIR) / "bunny_576k.stl";
-}
-const fs::path kBunny = bunny_path();
-
-fs::path cache_dir() {
-  if (const char* dir = std::getenv("ROLYPOLY_BENCH_CACHE"); dir != nullptr && *dir != '\0')
-    return dir;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  return (ec ? fs::current_path() : exe.parent_path()) / "bench_cache";
-}
-
-std::string shell_quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
+using bench::cache_dir;
+using bench::shell_quoted;
+const fs::path kBunny = bench::bunny_path();
 
 struct Input {
   std::optional<fs::path> path;
