@@ -366,6 +366,10 @@ Result<Designed> design_from_args(const DesignArgs& a, record::DesignInputs& in,
   }
   if (Status fits = check_upper_fits(a, *upper, size.z(), in.settings.printer, hint); !fits)
     return fits.error();
+  // U is cut: the whole mesh, as read and as oriented, is not needed again, and its memory is
+  // the design's (the report stays).
+  valid->mesh = {};
+  oriented->mesh = {};
   if (warn && upper->peg.present)
     term.warning(
         "with --peg, L stands on its peg when printed flat top down: print L with supports (or "
