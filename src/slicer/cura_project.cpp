@@ -16,7 +16,25 @@ struct CuraObject {
   Settings settings;
 };
 
+// A part's box places its infill meshes' anchors: every part must have triangles on vertices
+// it has before any is measured.
+Status check_part_meshes(const Plate& plate) {
+  for (const PlateObject& o : plate.objects) {
+    if (o.mesh.triangles.empty())
+      return make_error(ErrorCode::kInvalidArgument,
+                        fmt::format("the plate's {} part has no triangles", o.name));
+    for (const mesh::Triangle& t : o.mesh.triangles)
+      for (const std::uint32_t v : t)
+        if (v >= o.mesh.vertices.size())
+          return make_error(ErrorCode::kInvalidArgument,
+                            fmt::format("the plate's {} part has a triangle on vertex {} of {}",
+                                        o.name, v, o.mesh.vertices.size()));
+  }
+  return ok_status();
+}
+
 Result<std::vector<CuraObject>> cura_objects(const Plate& plate) {
+  if (Status s = check_part_meshes(plate); !s) return s.error();
   std::vector<CuraObject> objects;
   // Each part's flow for its filament (docs/materials.md), on its infill meshes too.
   auto add_flow = [&](Settings& s, const PlateObject& o) {

@@ -112,5 +112,22 @@ TEST(CuraProject, PatternCuraLacksIsUnsupported) {
   EXPECT_EQ(r.error().code, ErrorCode::kUnsupported);
 }
 
+// A part without triangles, or without the vertices its triangles name, is the caller's
+// error, reported as one, not a crash (the upper part's box places its infill meshes' anchors).
+TEST(CuraProject, APlateObjectWithAnEmptyMeshIsAnError) {
+  for (const std::size_t part : {0u, 1u})
+    for (const bool keep_triangles : {false, true}) {
+      SCOPED_TRACE(testing::Message() << "part " << part << ", triangles kept " << keep_triangles);
+      Plate plate = test_fixture::cube_plate();
+      plate.objects[part].mesh.vertices = {};
+      if (!keep_triangles) plate.objects[part].mesh.triangles.clear();
+      const Result<std::string> r = cura_project_bytes(plate);
+      ASSERT_FALSE(r.ok());
+      EXPECT_EQ(r.error().code, ErrorCode::kInvalidArgument);
+      EXPECT_NE(r.error().message.find(plate.objects[part].name), std::string::npos)
+          << r.error().message;
+    }
+}
+
 }  // namespace
 }  // namespace rolypoly::slicer
