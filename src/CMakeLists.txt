@@ -87,8 +87,8 @@ rolypoly_library(rolypoly_core TOPICS core
 
 # --- formats: meshes and 3MF --------------------------------------------------------------
 rolypoly_library(rolypoly_mesh TOPICS mesh threemf
-  PRIVATE_HEADERS mesh/clean_triangles.h mesh/hash_mix.h mesh/orient.h mesh/topology.h
-                  mesh/weld.h
+  PRIVATE_HEADERS mesh/clean_triangles.h mesh/hash_mix.h mesh/hole_fill.h mesh/orient.h
+                  mesh/shell_union.h mesh/split_vertices.h mesh/topology.h mesh/weld.h
   DEPENDS rolypoly_core
   PRIVATE_DEPENDS CGAL::CGAL PkgConfig::LIBZIP pugixml::pugixml FastFloat::fast_float)
 

@@ -46,7 +46,8 @@ double winding_number(const std::vector<Vec3>& v, const std::vector<Triangle>& t
 }  // namespace
 
 OrientationResult orient_shells(const std::vector<Vec3>& vertices, std::vector<Triangle>& triangles,
-                                const MeshTopology& topo) {
+                                const MeshTopology& topo,
+                                const std::vector<std::uint8_t>& crossing) {
   OrientationResult out;
   const std::size_t n = triangles.size();
   Shells& shells = out.shells;
@@ -146,6 +147,9 @@ OrientationResult orient_shells(const std::vector<Vec3>& vertices, std::vector<T
       }
     }
   }
+  if (!crossing.empty())
+    for (std::uint32_t t = 0; t < n; ++t)
+      if (crossing[t]) out.nesting_depth[shells.shell_of[t]] = 0;
 
   // Turn over closed shells whose volume has the wrong sign. An open shell has no
   // inside to point away from, and neither has a closed one without volume.

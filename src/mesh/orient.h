@@ -30,8 +30,12 @@ struct OrientationResult {
 // Reorients `triangles` in place: within each shell the minority agrees with the majority
 // (ties keep the lowest-index triangle), then a closed shell whose signed volume has the
 // wrong sign for its nesting depth (even: outward, odd: inward) is turned over. Only
-// closed shells count as containers. Precondition: `topo` describes `triangles`.
+// closed shells count as containers. A shell holding a triangle flagged in `crossing` (one
+// flag a triangle, or empty) intersects another shell: its nesting is not defined, and it is
+// taken as a solid of its own (depth 0, outward), as the slicer's union of overlapping shells
+// takes it. Precondition: `topo` describes `triangles`.
 OrientationResult orient_shells(const std::vector<Vec3>& vertices, std::vector<Triangle>& triangles,
-                                const MeshTopology& topo);
+                                const MeshTopology& topo,
+                                const std::vector<std::uint8_t>& crossing = {});
 
 }  // namespace rolypoly::mesh

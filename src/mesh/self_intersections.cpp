@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 namespace rolypoly::mesh {
 namespace {
@@ -324,8 +325,10 @@ bool are_collinear(const Vec3& p, const Vec3& q, const Vec3& r) {
 
 SelfIntersections find_self_intersections(const std::vector<Vec3>& vertices,
                                           const std::vector<Triangle>& triangles,
-                                          CandidateSearch search) {
+                                          CandidateSearch search,
+                                          const std::vector<std::uint32_t>* part_of) {
   SelfIntersections out;
+  std::unordered_map<std::uint64_t, std::size_t> by_parts;
   std::vector<Point> points;
   points.reserve(vertices.size());
   for (const Vec3& v : vertices) points.push_back(to_point(v));
@@ -341,6 +344,10 @@ SelfIntersections find_self_intersections(const std::vector<Vec3>& vertices,
   auto& kept = out.first_pairs;
   const auto record = [&](std::uint32_t a, std::uint32_t b) {
     ++out.pairs;
+    if (part_of) {
+      const std::uint32_t pa = (*part_of)[a], pb = (*part_of)[b];
+      ++by_parts[std::uint64_t{std::min(pa, pb)} << 32 | std::max(pa, pb)];
+    }
     const std::pair<std::uint32_t, std::uint32_t> pair(std::min(a, b), std::max(a, b));
     if (kept.size() == SelfIntersections::kKeptPairs && !(pair < kept.back())) return;
     kept.insert(std::upper_bound(kept.begin(), kept.end(), pair), pair);
@@ -350,16 +357,22 @@ SelfIntersections find_self_intersections(const std::vector<Vec3>& vertices,
                              const Triangle& tb) {
     if (tester.intersect(ta, tb)) record(a, b);
   };
-  if (search == CandidateSearch::kAuto && for_each_grid_candidate(boxes, triangles, test_pair))
-    return out;
-  // Closed boxes: triangles that only touch must still be tested. The cutoff (below which
-  // the sweep scans instead of splitting) is CGAL's choice for meshes in PMP.
-  CGAL::box_self_intersection_d<CGAL::Sequential_tag>(
-      boxes.begin(), boxes.end(),
-      [&](const TriangleBox& x, const TriangleBox& y) {
-        if (tester.intersect(x.id(), y.id())) record(x.id(), y.id());
-      },
-      std::ptrdiff_t{2000});
+  if (search != CandidateSearch::kAuto || !for_each_grid_candidate(boxes, triangles, test_pair)) {
+    // Closed boxes: triangles that only touch must still be tested. The cutoff (below which
+    // the sweep scans instead of splitting) is CGAL's choice for meshes in PMP.
+    CGAL::box_self_intersection_d<CGAL::Sequential_tag>(
+        boxes.begin(), boxes.end(),
+        [&](const TriangleBox& x, const TriangleBox& y) {
+          if (tester.intersect(x.id(), y.id())) record(x.id(), y.id());
+        },
+        std::ptrdiff_t{2000});
+  }
+  for (const auto& [key, count] : by_parts)
+    out.part_pairs.push_back({static_cast<std::uint32_t>(key >> 32),
+                              static_cast<std::uint32_t>(key & 0xffffffffu), count});
+  std::sort(out.part_pairs.begin(), out.part_pairs.end(), [](const PartPair& x, const PartPair& y) {
+    return x.a != y.a ? x.a < y.a : x.b < y.b;
+  });
   return out;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
-// Exact-predicate geometry for validation (validate.h). This is the only translation unit
-// that instantiates CGAL templates: the rest of the library sees plain functions.
+// Exact-predicate geometry for validation (validate.h). With hole_fill.cpp and
+// shell_union.cpp one of the three translation units of mesh/ that instantiate CGAL
+// templates: the rest of the library sees plain functions.
 
 #include <cstdint>
 #include <utility>
@@ -14,11 +15,19 @@ namespace rolypoly::mesh {
 // Exactly: whether the three points lie on one line (the triangle has no area).
 bool are_collinear(const Vec3& p, const Vec3& q, const Vec3& r);
 
+// Intersecting pairs counted by the parts (shells) their two triangles belong to.
+struct PartPair {
+  std::uint32_t a = 0, b = 0;  // a <= b; a == b: the part intersects itself
+  std::size_t pairs = 0;
+};
+
 struct SelfIntersections {
   std::size_t pairs = 0;  // intersecting triangle pairs
   // The lexicographically smallest pairs (first < second), at most kKeptPairs of them.
   static constexpr std::size_t kKeptPairs = 8;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> first_pairs;
+  // When part labels were given: every pair of parts that intersect, ascending by (a, b).
+  std::vector<PartPair> part_pairs;
 };
 
 // Where candidate pairs (triangles whose boxes overlap) come from: kAuto uses a uniform
@@ -31,9 +40,11 @@ enum class CandidateSearch { kAuto, kSweep };
 // that fold onto each other across their edge, coplanar, intersect). Exact predicates
 // (CGAL's Epick kernel); vertices whose fan provably cannot intersect itself skip the
 // tests of their adjacent pairs.
+// With `part_of` (a label per triangle), the pairs are also counted by part (part_pairs).
 // Precondition: no triangle is degenerate (repeated index or collinear corners).
 SelfIntersections find_self_intersections(const std::vector<Vec3>& vertices,
                                           const std::vector<Triangle>& triangles,
-                                          CandidateSearch search = CandidateSearch::kAuto);
+                                          CandidateSearch search = CandidateSearch::kAuto,
+                                          const std::vector<std::uint32_t>* part_of = nullptr);
 
 }  // namespace rolypoly::mesh

@@ -1,11 +1,16 @@
 #pragma once
-// Validation and safe repair of a triangle soup into a closed solid.
+// Validation and repair of a triangle soup into a closed solid: every mesh a slicer prints.
 //
 // Safe repairs only change how the surface is described, never its shape: welding
 // vertices at the same position, dropping triangles without area, dropping coincident
-// copies of a triangle, reorienting triangles so that every shell is consistently oriented
-// and encloses positive volume. Holes, non-manifold edges and self-intersections change the
-// shape to fix; they are reported, with what the user can do, and make `is_solid` false.
+// copies of a triangle, splitting non-manifold vertices (one vertex per fan of triangles),
+// reorienting triangles so that every shell is consistently oriented and encloses positive
+// volume. Two repairs change the shape the way a slicer does: small holes (under the bounds
+// of ValidationOptions) are closed by patches on their own boundary, and closed shells that
+// overlap are replaced by their union (the slicer prints the union of each layer's outlines).
+// What has no inside (open surfaces with larger holes, flat sheets), non-manifold edges,
+// non-orientable parts and shells that intersect themselves are reported, with what the user
+// can do, and make `is_solid` false.
 //
 // Safe for untrusted input: any soup (empty, NaN or infinite coordinates, out-of-range
 // indices, more than 1,431,655,765 triangles) gives a report, never undefined behaviour.
@@ -24,12 +29,13 @@ enum class DefectKind {
   kDuplicateVertices,        // vertices at the same position (within the weld tolerance)
   kDegenerateTriangle,       // repeated vertex or exactly collinear corners: no area
   kDuplicateTriangle,        // a triangle on the same three vertices as an earlier one
-  kOpenBoundary,             // edges with one triangle: holes
+  kOpenBoundary,             // edges with one triangle: holes (small ones are filled)
   kNonManifoldEdge,          // edges with more than two triangles
-  kNonManifoldVertex,        // vertices whose triangles form several fans (bow-tie)
+  kNonManifoldVertex,        // vertices whose triangles form several fans (bow-tie): split
   kInconsistentOrientation,  // neighbours that traverse their shared edge the same way
   kInverted,                 // shells oriented inward (negative volume where positive is due)
-  kSelfIntersection,         // pairs of non-adjacent triangles that intersect
+  kSelfIntersection,         // pairs of non-adjacent triangles that intersect (between closed
+                             // shells: joined by their union)
   kSeveralShells,            // more than one connected shell (allowed in a solid)
 };
 
@@ -62,7 +68,9 @@ struct ValidationReport {
   // the repairs leave one shell.
   std::vector<Defect> defects;
   // What was done, in order: "welded 17568 duplicate vertices", "removed 2 degenerate
-  // triangles", "reoriented 120 triangles", "flipped 1 inverted shell".
+  // triangles", "split 1 non-manifold vertex at (…) mm", "filled a hole of 23 edges at (…) mm,
+  // … mm across …, adding … mm² of surface", "reoriented 120 triangles", "flipped 1 inverted
+  // shell", "2 overlapping shells joined into one solid; union volume … mm³, overlap … mm³".
   std::vector<std::string> repairs;
   // Closed, edge-manifold and vertex-manifold, consistently oriented with outward normals
   // (a shell nested inside another points inward), no self-intersections, not empty.
@@ -81,8 +89,15 @@ struct ValidationOptions {
   // Vertices closer than this are merged; 0 merges only identical positions (-0 == +0).
   double weld_tolerance_mm = 0.0;
   // Exact-predicate test of every pair of triangles whose boxes overlap (the slow part);
-  // when false, self-intersections are neither reported nor held against `is_solid`.
+  // when false, self-intersections are neither reported nor held against `is_solid` (nor
+  // are overlapping shells joined).
   bool check_self_intersections = true;
+  // A hole (a loop of boundary edges) is filled when the diagonal of its loop's box is at
+  // most this share of the diagonal of the model's box, and its patch at most
+  // `max_hole_area_share` of the area of the shell around it (so that a stray sheet is not
+  // closed into a flat nothing); 0 fills none.
+  double max_hole_extent_share = 0.1;
+  double max_hole_area_share = 0.25;
 };
 
 struct ValidatedMesh {
@@ -91,11 +106,13 @@ struct ValidatedMesh {
 };
 
 // Welds vertices, drops degenerate (repeated index, zero area) and duplicate triangles,
+// splits non-manifold vertices, fills small holes (CGAL's triangulate_hole_polyline),
 // makes orientation consistent per shell (BFS over manifold edges), flips closed shells
 // that are inverted (decided by nesting: a shell inside an odd number of closed shells
-// points inward; open shells are left as they are), and detects open boundary,
-// non-manifold edges and vertices, self-intersections (exact predicates) and several
-// shells. Progress stage: "validating".
+// points inward; open shells are left as they are; a shell that crosses another is a solid
+// of its own), replaces closed shells that intersect one another by their union (CGAL's
+// corefinement), and detects open boundary, non-manifold edges, self-intersections (exact
+// predicates) and several shells. Progress stage: "validating".
 // Cost: linear in the number of triangles for meshes of similar-sized triangles (hashing,
 // counting sorts, a uniform grid for self-intersection candidates), about 0.5 s for 576k
 // triangles; uneven meshes fall back to CGAL's O(n log³ n + pairs) box sweep.

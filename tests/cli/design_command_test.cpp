@@ -85,14 +85,39 @@ TEST(DesignCommand, MissingFileIsAClearErrorWithExitCode3) {
   EXPECT_NE(r.err.find("error:"), std::string::npos);
 }
 
-TEST(DesignCommand, OpenMeshIsRefusedWithExitCode4AndItsDefects) {
+// Spot with three small holes cut (54 boundary edges): filled, said so on stderr, designed.
+TEST(DesignCommand, MeshWithSmallHolesIsRepairedAndDesigned) {
   test::TempDir dir;
   const test::CommandResult r =
       test::run_command({kCli, "design", (kMeshes / "spot_holes.stl").string(), "--up", "+y",
                          "--height", "80", "-o", dir.file("o")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::size_t filled = 0;
+  for (std::size_t at = r.err.find("repaired: filled a hole of "); at != std::string::npos;
+       at = r.err.find("repaired: filled a hole of ", at + 1))
+    ++filled;
+  EXPECT_EQ(filled, 3u) << r.err;
+  EXPECT_NE(r.out.find("rights itself"), std::string::npos) << r.out;
+  const nlohmann::json d = read_json(dir.file("o") + "/design.json");
+  std::size_t recorded = 0;
+  for (const auto& repair : d["input"]["validation"]["repairs"])
+    recorded += repair.get<std::string>().rfind("filled a hole of ", 0) == 0;
+  EXPECT_EQ(recorded, 3u) << d["input"]["validation"]["repairs"];
+}
+
+// The Stanford bunny's scan holes at its bottom are larger than the bound: refused, exit 4,
+// with the holes' edges and the bound.
+TEST(DesignCommand, OpenMeshWithLargeHolesIsRefusedWithExitCode4AndItsDefects) {
+  test::TempDir dir;
+  const test::CommandResult r =
+      test::run_command({kCli, "design", (kMeshes / "bunny_zipper.stl").string(), "--up", "+y",
+                         "--height", "80", "-o", dir.file("o")});
   EXPECT_EQ(r.exit_code, 4) << r.err;
-  EXPECT_NE(r.err.find("open boundary"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("54"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("  defect: open boundary × "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("holes larger than the "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(10.0 % of the model's diagonal) up to which holes are filled here"),
+            std::string::npos)
+      << r.err;
 }
 
 TEST(DesignCommand, BadOptionIsAUsageError) {

@@ -286,6 +286,55 @@ TEST(Validate, FinOnAnEdgeReportsANonManifoldEdge) {
   EXPECT_NE(v.report.reason.find("non-manifold edge"), std::string::npos) << v.report.reason;
 }
 
+// A box whose faces are n x n grids of squares, two triangles each: small holes in it are
+// small against the box.
+TriangleMesh grid_box(const Vec3& lo, const Vec3& hi, int n) {
+  TriangleMesh m;
+  const auto index = [&](const Vec3& p) {
+    for (std::uint32_t i = 0; i < m.vertices.size(); ++i)
+      if (m.vertices[i] == p) return i;
+    m.vertices.push_back(p);
+    return static_cast<std::uint32_t>(m.vertices.size() - 1);
+  };
+  for (int axis = 0; axis < 3; ++axis)
+    for (const int side : {0, 1}) {
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+      const auto at = [&](int i, int j) {
+        Vec3 p;
+        p[axis] = side ? hi[axis] : lo[axis];
+        p[u] = lo[u] + (hi[u] - lo[u]) * i / n;
+        p[v] = lo[v] + (hi[v] - lo[v]) * j / n;
+        return index(p);
+      };
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+          const std::uint32_t a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1),
+                              d = at(i, j + 1);
+          // (u, v, axis) is right-handed: counter-clockwise in (u, v) faces +axis.
+          if (side) {
+            m.triangles.push_back({a, b, c});
+            m.triangles.push_back({a, c, d});
+          } else {
+            m.triangles.push_back({a, c, b});
+            m.triangles.push_back({a, d, c});
+          }
+        }
+    }
+  return m;
+}
+
+bool has_repair(const ValidationReport& r, const std::string& start) {
+  return std::any_of(r.repairs.begin(), r.repairs.end(),
+                     [&](const std::string& s) { return s.rfind(start, 0) == 0; });
+}
+
+TEST(Validate, GridBoxIsAClosedSolid) {
+  const ValidatedMesh v = validate_and_repair(grid_box(Vec3(0, 0, 0), Vec3(10, 20, 30), 6));
+  EXPECT_TRUE(v.report.is_solid) << describe(v.report);
+  EXPECT_TRUE(v.report.repairs.empty()) << describe(v.report);
+  EXPECT_NEAR(mass::solid_moments(v.mesh).zeroth, 6000.0, 1e-9);
+}
+
 TEST(Validate, BowTieOfTwoTrianglesSharingOnlyAVertexReportsANonManifoldVertex) {
   TriangleMesh m;
   m.vertices = {Vec3(0, 0, 0), Vec3(1, 1, 0), Vec3(1, -1, 0), Vec3(-1, 1, 0), Vec3(-1, -1, 0)};
@@ -297,13 +346,139 @@ TEST(Validate, BowTieOfTwoTrianglesSharingOnlyAVertexReportsANonManifoldVertex) 
   EXPECT_EQ(v.report.count(DefectKind::kSelfIntersection), 0u);
 }
 
-TEST(Validate, TwoClosedBoxesTouchingAtACornerReportANonManifoldVertex) {
+TEST(Validate, TwoClosedBoxesTouchingAtACornerAreSplitThereIntoASolid) {
   const TriangleMesh m = append(test::box_mesh(Vec3(0, 0, 0), Vec3(1, 1, 1)),
-                                test::box_mesh(Vec3(1, 1, 1), Vec3(2, 2, 2)));
+                                test::box_mesh(Vec3(1, 1, 1), Vec3(2, 3, 2)));
   const ValidatedMesh v = validate_and_repair(unwelded(m));
-  EXPECT_FALSE(v.report.is_solid);
+  ASSERT_TRUE(v.report.is_solid) << describe(v.report);
   EXPECT_EQ(v.report.count(DefectKind::kNonManifoldVertex), 1u) << describe(v.report);
+  EXPECT_FALSE(v.report.has_unrepaired(DefectKind::kNonManifoldVertex));
   EXPECT_EQ(v.report.count(DefectKind::kSelfIntersection), 0u);
+  EXPECT_TRUE(has_repair(v.report, "split 1 non-manifold vertex at (1.00, 1.00, 1.00) mm"))
+      << describe(v.report);
+  EXPECT_EQ(v.report.output_vertices, 16u);  // the corner once for each box
+  EXPECT_EQ(v.report.shells, 2u);
+  const mass::Moments got = mass::solid_moments(v.mesh);
+  EXPECT_NEAR(got.zeroth, 1.0 + 2.0, 1e-12);
+  EXPECT_NEAR((got.centroid() - (0.5 * Vec3(1, 1, 1) + 2.0 * Vec3(1.5, 2, 1.5)) / 3.0).norm(), 0.0,
+              1e-12);
+}
+
+TEST(Validate, SmallHolesAreFilledAndReportedWithTheirSize) {
+  // A 10 mm grid box of 1 mm squares (diagonal 17.3 mm) without one square of its top and
+  // one triangle of its side x = 0: holes of 4 and 3 edges, 1.41 mm across (8.2 %).
+  const TriangleMesh box = grid_box(Vec3(0, 0, 0), Vec3(10, 10, 10), 10);
+  const auto on_plane = [&](const Triangle& t, int axis, double at) {
+    return box.vertices[t[0]][axis] == at && box.vertices[t[1]][axis] == at &&
+           box.vertices[t[2]][axis] == at;
+  };
+  std::size_t top = box.triangles.size();
+  for (std::size_t t = 0; t < box.triangles.size() && top == box.triangles.size(); ++t)
+    if (on_plane(box.triangles[t], 2, 10.0)) top = t;
+  ASSERT_TRUE(on_plane(box.triangles[0], 0, 0.0));
+  TriangleMesh m = box;
+  m.triangles.clear();
+  for (std::size_t t = 0; t < box.triangles.size(); ++t)
+    if (t != 0 && t != top && t != top + 1) m.triangles.push_back(box.triangles[t]);
+  const ValidatedMesh v = validate_and_repair(unwelded(m));
+  ASSERT_TRUE(v.report.is_solid) << describe(v.report);
+  EXPECT_EQ(v.report.count(DefectKind::kOpenBoundary), 7u) << describe(v.report);
+  EXPECT_FALSE(v.report.has_unrepaired(DefectKind::kOpenBoundary));
+  EXPECT_TRUE(has_repair(v.report, "filled a hole of 4 edges at ")) << describe(v.report);
+  EXPECT_TRUE(has_repair(v.report, "filled a hole of 3 edges at ")) << describe(v.report);
+  // The patches lie in the faces' planes: the box's volume and centroid exactly.
+  const mass::Moments got = mass::solid_moments(v.mesh);
+  EXPECT_NEAR(got.zeroth, 1000.0, 1e-9);
+  EXPECT_NEAR((got.centroid() - Vec3(5, 5, 5)).norm(), 0.0, 1e-12);
+  EXPECT_EQ(v.report.output_triangles, box.triangles.size());
+}
+
+TEST(Validate, FilledHoleReportSaysItsEdgesSizeAndArea) {
+  TriangleMesh m = grid_box(Vec3(0, 0, 0), Vec3(10, 10, 10), 10);
+  m.triangles.erase(m.triangles.begin(), m.triangles.begin() + 2);  // one square, x = 0
+  const ValidatedMesh v = validate_and_repair(m);
+  ASSERT_TRUE(v.report.is_solid) << describe(v.report);
+  ASSERT_FALSE(v.report.repairs.empty());
+  EXPECT_EQ(v.report.repairs[0],
+            "filled a hole of 4 edges at (0.00, 0.50, 0.50) mm, 1.41 mm across (8.16 % of the "
+            "model's 17.3 mm diagonal; holes up to 10.0 % are filled), adding 1.00 mm² of surface")
+      << describe(v.report);
+}
+
+TEST(Validate, HolesOverTheBoundAreRefusedWithTheBound) {
+  // A 2 x 2 grid box: one square of it is 7.07 mm across, 40.8 % of the diagonal.
+  TriangleMesh m = grid_box(Vec3(0, 0, 0), Vec3(10, 10, 10), 2);
+  m.triangles.erase(m.triangles.begin(), m.triangles.begin() + 2);
+  const ValidatedMesh v = validate_and_repair(m);
+  EXPECT_FALSE(v.report.is_solid);
+  EXPECT_TRUE(v.report.has_unrepaired(DefectKind::kOpenBoundary));
+  EXPECT_EQ(v.report.count(DefectKind::kOpenBoundary), 4u) << describe(v.report);
+  EXPECT_NE(v.report.reason.find("close the 4 boundary edges (holes: 1 hole larger than the "
+                                 "1.73 mm (10.0 % of the model's diagonal) up to which holes are "
+                                 "filled here)"),
+            std::string::npos)
+      << v.report.reason;
+  // A wider bound fills it.
+  ValidationOptions wide;
+  wide.max_hole_extent_share = 0.5;
+  EXPECT_TRUE(validate_and_repair(m, wide).report.is_solid);
+}
+
+TEST(Validate, FlatSheetsAndOpenSurfacesHaveNoInsideAndAreRefused) {
+  // A flat 4 x 4 grid: its one boundary loop spans the whole model.
+  TriangleMesh sheet = grid_box(Vec3(0, 0, 0), Vec3(10, 10, 10), 4);
+  sheet.triangles.resize(32);  // the face x = 0 only
+  const ValidatedMesh flat = validate_and_repair(sheet);
+  EXPECT_FALSE(flat.report.is_solid) << describe(flat.report);
+  EXPECT_EQ(flat.report.count(DefectKind::kOpenBoundary), 16u);
+  EXPECT_TRUE(flat.report.has_unrepaired(DefectKind::kOpenBoundary));
+  // A tiny stray sheet beside a solid: small against the model, but its patch would be all
+  // of its shell's surface.
+  TriangleMesh stray =
+      append(test::box_mesh(Vec3(0, 0, 0), Vec3(10, 10, 10)),
+             TriangleMesh{{Vec3(20, 0, 0), Vec3(20.5, 0, 0), Vec3(20, 0.5, 0)}, {{0, 1, 2}}});
+  const ValidatedMesh v = validate_and_repair(stray);
+  EXPECT_FALSE(v.report.is_solid) << describe(v.report);
+  EXPECT_EQ(v.report.count(DefectKind::kOpenBoundary), 3u);
+  EXPECT_NE(v.report.reason.find("more than 25.0 % of its shell's surface"), std::string::npos)
+      << v.report.reason;
+}
+
+TEST(Validate, TwoOverlappingBoxesAreJoinedIntoTheirUnion) {
+  // [0,2]³ and [1,3]x[1.5,3.5]x[0.5,2.5] overlap in [1,2]x[1.5,2]x[0.5,2]: 0.75 mm³.
+  const Vec3 ca(1, 1, 1), cb(2, 2.5, 1.5), co(1.5, 1.75, 1.25);
+  const TriangleMesh m = append(test::box_mesh(Vec3(0, 0, 0), Vec3(2, 2, 2)),
+                                test::box_mesh(Vec3(1, 1.5, 0.5), Vec3(3, 3.5, 2.5)));
+  const ValidatedMesh v = validate_and_repair(m);
+  ASSERT_TRUE(v.report.is_solid) << describe(v.report);
+  EXPECT_GT(v.report.count(DefectKind::kSelfIntersection), 0u);
+  EXPECT_FALSE(v.report.has_unrepaired(DefectKind::kSelfIntersection)) << describe(v.report);
+  EXPECT_EQ(v.report.shells, 1u);
+  EXPECT_EQ(v.report.count(DefectKind::kInverted), 0u) << describe(v.report);
+  EXPECT_TRUE(has_repair(v.report,
+                         "2 overlapping shells joined into one solid; union volume 15.2 mm³, "
+                         "overlap 0.750 mm³"))
+      << describe(v.report);
+  const mass::Moments got = mass::solid_moments(v.mesh);
+  EXPECT_NEAR(got.zeroth, 15.25, 1e-9);
+  EXPECT_NEAR((got.centroid() - (8 * ca + 8 * cb - 0.75 * co) / 15.25).norm(), 0.0, 1e-9);
+  // The union is clean: validating it again changes nothing.
+  const ValidatedMesh again = validate_and_repair(v.mesh);
+  EXPECT_TRUE(again.report.is_solid) << describe(again.report);
+  EXPECT_TRUE(again.report.repairs.empty()) << describe(again.report);
+}
+
+TEST(Validate, AShellThatIntersectsItselfIsStillRefused) {
+  // A cube whose top corner is pushed through its bottom face.
+  TriangleMesh m = test::box_mesh(Vec3(0, 0, 0), Vec3(10, 10, 10));
+  for (Vec3& p : m.vertices)
+    if (p == Vec3(10, 10, 10)) p = Vec3(5, 5, -5);
+  const ValidatedMesh v = validate_and_repair(m);
+  EXPECT_FALSE(v.report.is_solid);
+  EXPECT_TRUE(v.report.has_unrepaired(DefectKind::kSelfIntersection)) << describe(v.report);
+  EXPECT_NE(v.report.reason.find("the shells could not be joined here: they intersect themselves"),
+            std::string::npos)
+      << v.report.reason;
 }
 
 TEST(Validate, HoleReportsOpenBoundaryWithTheRightEdgeCount) {
@@ -312,13 +487,17 @@ TEST(Validate, HoleReportsOpenBoundaryWithTheRightEdgeCount) {
   const ValidatedMesh v = validate_and_repair(unwelded(m));
   EXPECT_FALSE(v.report.is_solid);
   EXPECT_EQ(v.report.count(DefectKind::kOpenBoundary), 24u) << describe(v.report);
-  EXPECT_NE(v.report.reason.find("close the 24 boundary edges (holes)"), std::string::npos)
+  // The hole is 7.3 mm across, 21 % of the sphere's 34.4 mm box diagonal: over the bound.
+  EXPECT_NE(v.report.reason.find("close the 24 boundary edges (holes: 1 hole larger than the "
+                                 "3.44 mm (10.0 % of the model's diagonal)"),
+            std::string::npos)
       << v.report.reason;
 }
 
-TEST(SelfIntersection, TwoOverlappingCubesIntersectAndAreNotSolid) {
-  const TriangleMesh m = append(test::box_mesh(Vec3(0, 0, 0), Vec3(2, 2, 2)),
-                                test::box_mesh(Vec3(1, 1.5, 0.5), Vec3(3, 3.5, 2.5)));
+TEST(SelfIntersection, TwoOverlappingCubesIntersectOnlyOneOfWhichIsClosedAreNotSolid) {
+  TriangleMesh open = test::box_mesh(Vec3(1, 1.5, 0.5), Vec3(3, 3.5, 2.5));
+  open.triangles.pop_back();
+  const TriangleMesh m = append(test::box_mesh(Vec3(0, 0, 0), Vec3(2, 2, 2)), open);
   const ValidatedMesh v = validate_and_repair(m);
   EXPECT_FALSE(v.report.is_solid);
   EXPECT_GT(v.report.count(DefectKind::kSelfIntersection), 0u) << describe(v.report);
@@ -461,12 +640,14 @@ constexpr Expected kManifest[] = {
     {"lion_vase.stl", 0, 0, 0, 1, true, false},
     {"teapot_closed.stl", 0, 0, 0, 2, true, false},
     {"bunny_zipper.stl", 223, 0, 0, 1, false, false},
-    {"utah_teapot_newell.stl", 160, 0, 161, 4, false, false, 0, 0, true},
+    // Three of its six holes are small (the spout's and handle's ends, inside the body):
+    // filled, their patches cross the body, 13 pairs more than the manifest's 161.
+    {"utah_teapot_newell.stl", 160, 0, 174, 4, false, false, 0, 0, true},
     {"owl_bottom_t10k_49884.stl", 0, 4, 617, 9, false, false},
     {"spot_flipped.stl", 0, 0, 0, 1, true, true},
-    {"spot_holes.stl", 54, 0, 0, 1, false, false},
+    {"spot_holes.stl", 54, 0, 0, 1, true, false},                      // three small holes filled
     {"spot_defects.stl", 5, 5, 2, 2, false, false, 2, 2, true, true},  // sliver pinches a vertex
-    {"spot_overlap.stl", 0, 0, 314, 2, false, false},
+    {"spot_overlap.stl", 0, 0, 314, 2, true, false},                   // the shells joined
 };
 
 class SharedMeshes : public ::testing::TestWithParam<Expected> {};
@@ -519,6 +700,40 @@ TEST(Validate, SpotFlippedIsRepairedToTheMassPropertiesOfSpot) {
   EXPECT_NEAR((got.centroid() - want.centroid()).norm(), 0.0, 1e-12);
   EXPECT_NEAR((got.inertia_about_centroid() - want.inertia_about_centroid()).norm(), 0.0,
               1e-12 * want.inertia_about_centroid().norm());
+}
+
+TEST(Validate, SpotHolesIsFilledCloseToTheVolumeOfSpot) {
+  const std::filesystem::path dir = std::filesystem::path(ROLYPOLY_TEST_DATA_DIR) / "mesh";
+  const ValidatedMesh spot = validate_and_repair(*read_binary_stl(dir / "spot.stl"));
+  const ValidatedMesh holes = validate_and_repair(*read_binary_stl(dir / "spot_holes.stl"));
+  ASSERT_TRUE(holes.report.is_solid) << describe(holes.report);
+  std::size_t filled = 0;
+  for (const std::string& repair : holes.report.repairs)
+    filled += repair.rfind("filled a hole", 0) == 0;
+  EXPECT_EQ(filled, 3u) << describe(holes.report);
+  const mass::Moments want = mass::solid_moments(spot.mesh);
+  const mass::Moments got = mass::solid_moments(holes.mesh);
+  EXPECT_NEAR(got.zeroth, want.zeroth, 2e-3 * want.zeroth);
+  EXPECT_NEAR((got.centroid() - want.centroid()).norm(), 0.0, 2e-3);
+}
+
+TEST(Validate, SpotOverlapIsJoinedIntoOneSolidNotCountedTwice) {
+  const std::filesystem::path dir = std::filesystem::path(ROLYPOLY_TEST_DATA_DIR) / "mesh";
+  const ValidatedMesh spot = validate_and_repair(*read_binary_stl(dir / "spot.stl"));
+  const ValidatedMesh overlap = validate_and_repair(*read_binary_stl(dir / "spot_overlap.stl"));
+  ASSERT_TRUE(overlap.report.is_solid) << describe(overlap.report);
+  EXPECT_EQ(overlap.report.shells, 1u);
+  EXPECT_TRUE(
+      has_repair(overlap.report, "2 overlapping shells joined into one solid; union volume"))
+      << describe(overlap.report);
+  // The small copy (0.35 x: 4.3 % of Spot's volume) is partly inside Spot's head.
+  const double spot_volume = mass::solid_moments(spot.mesh).zeroth;
+  const double copy_volume = 0.35 * 0.35 * 0.35 * spot_volume;
+  const double joined = mass::solid_moments(overlap.mesh).zeroth;
+  EXPECT_GT(joined, spot_volume);
+  EXPECT_LT(joined, spot_volume + copy_volume);
+  const ValidatedMesh again = validate_and_repair(overlap.mesh);
+  EXPECT_TRUE(again.report.is_solid) << describe(again.report);
 }
 
 // Validation speed on the 576k-triangle bunny is measured by tests/bench (BM_BunnyValidate).

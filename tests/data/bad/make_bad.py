@@ -160,6 +160,10 @@ write("inconsistent.obj", obj(CUBE_V, [(a, c, b) for a, b, c in CUBE_F[:2]] + CU
                               "a cube with its bottom face flipped"))
 v, f = two(CUBE_V, CUBE_F, moved(CUBE_V, 5, 5, 5), CUBE_F)
 write("self_intersecting.obj", obj(v, f, "two cubes pushed into each other"))
+v = list(CUBE_V)
+v[7] = (5, 5, -5)
+write("self_intersecting_shell.obj",
+      obj(v, CUBE_F, "a cube with its top corner pushed through its bottom: one shell through itself"))
 write("degenerate.obj", obj(CUBE_V + [(5, 0, 0)], CUBE_F + [(0, 8, 1), (2, 2, 6)],
                             "a cube with a zero-area sliver on an edge and a repeated index"))
 v, f = two(CUBE_V, CUBE_F, moved(CUBE_V, 30), CUBE_F)
