@@ -1,7 +1,7 @@
 #pragma once
-// Exact-predicate geometry for validation (validate.h). With hole_fill.cpp and
-// shell_union.cpp one of the three translation units of mesh/ that instantiate CGAL
-// templates: the rest of the library sees plain functions.
+// Exact-predicate geometry for validation (validate.h). CGAL's templates are instantiated
+// in four translation units of mesh/ only (this one's, triangulate_polygon.cpp, hole_fill.cpp
+// and shell_union.cpp): the rest of the library sees plain functions.
 
 #include <cstdint>
 #include <utility>
