@@ -3,7 +3,7 @@
 #   base      core/result.h (header-only: printer/ shares it)
 #   core      core: numbers, I/O (atomic files, whole-file reads), rigid maps, hashes, progress
 #   formats   mesh (readers, validation, repair, STL writer) and threemf (3MF read and write)
-#   model     mass, print_model, design, analysis
+#   model     mass, print_model, layer_model, design, analysis
 #   record    record: design.json
 #   print     gcode, slicer, verify, postprocess
 #   report    report
@@ -100,8 +100,13 @@ rolypoly_library(rolypoly_mass TOPICS mass
 rolypoly_library(rolypoly_print_model TOPICS print_model
   DEPENDS rolypoly_core
   PRIVATE_DEPENDS nlohmann_json::nlohmann_json)
-rolypoly_library(rolypoly_design TOPICS design
+rolypoly_library(rolypoly_layer_model TOPICS layer_model
+  PRIVATE_HEADERS layer_model/clipper_paths.h layer_model/polygon_moments.h
+                  layer_model/shell_rules.h layer_model/slice_mesh.h
   DEPENDS rolypoly_mass rolypoly_print_model
+  PRIVATE_DEPENDS PkgConfig::POLYCLIPPING)
+rolypoly_library(rolypoly_design TOPICS design
+  DEPENDS rolypoly_mass rolypoly_print_model rolypoly_layer_model
   PRIVATE_DEPENDS PkgConfig::POLYCLIPPING)
 rolypoly_library(rolypoly_analysis TOPICS analysis
   PRIVATE_HEADERS analysis/optimize_1d.h

@@ -237,6 +237,11 @@ Result<PrintProfile> parse_print(std::string_view text, std::string_view name) {
     if (!v) return v.error();
     *field = *v;
   }
+  if (doc->contains("first_layer_height_mm")) {
+    Result<double> v = positive(*doc, "first_layer_height_mm", name);
+    if (!v) return v.error();
+    p.first_layer_height_mm = *v;
+  }
   p.infill_pattern = text_field(*doc, "infill_pattern", p.infill_pattern);
   return p;
 }

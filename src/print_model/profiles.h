@@ -67,6 +67,7 @@ struct PrintProfile {
   double nozzle_mm = 0.4;
   double line_width_mm = 0.45;
   double layer_height_mm = 0.2;
+  double first_layer_height_mm = 0.0;  // 0: the layer height (the toy's projects say so)
   int perimeters = 2;
   int top_layers = 5;
   int bottom_layers = 4;
@@ -76,6 +77,9 @@ struct PrintProfile {
   double wall_thickness_mm() const { return perimeters * line_width_mm; }
   double top_thickness_mm() const { return top_layers * layer_height_mm; }
   double bottom_thickness_mm() const { return bottom_layers * layer_height_mm; }
+  double first_layer_height() const {
+    return first_layer_height_mm > 0 ? first_layer_height_mm : layer_height_mm;
+  }
 };
 
 // Nominal infill % → real volume fraction, piecewise linear through measured points.

@@ -1,0 +1,145 @@
+#include "printed_part.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+#include "clipper_paths.h"
+#include "polygon_moments.h"
+#include "shell_rules.h"
+#include "slice_mesh.h"
+
+namespace rolypoly::layer_model {
+namespace {
+
+// The slicer's layers over a part `height` tall: the first layer, then layers of the
+// layer height while their middle is still inside the part.
+std::vector<PrintedLayer> plan_layers(double bed_mm, double height_mm, double first_mm,
+                                      double layer_mm) {
+  std::vector<PrintedLayer> layers;
+  double bottom = 0.0;
+  for (double h = first_mm; bottom + 0.5 * h < height_mm; h = layer_mm) {
+    PrintedLayer l;
+    l.bottom_mm = bed_mm + bottom;
+    l.top_mm = bed_mm + bottom + h;
+    l.slice_mm = bed_mm + bottom + 0.5 * h;
+    layers.push_back(std::move(l));
+    bottom += h;
+  }
+  return layers;
+}
+
+mass::Moments prism(const AreaMoments& a, double bottom, double top) {
+  const double h = top - bottom, zc = 0.5 * (bottom + top);
+  mass::Moments m;
+  m.zeroth = a.area * h;
+  m.first = Vec3(a.x * h, a.y * h, a.area * h * zc);
+  m.second(0, 0) = a.xx * h;
+  m.second(1, 1) = a.yy * h;
+  m.second(2, 2) = a.area * (top * top * top - bottom * bottom * bottom) / 3.0;
+  m.second(0, 1) = m.second(1, 0) = a.xy * h;
+  m.second(0, 2) = m.second(2, 0) = a.x * h * zc;
+  m.second(1, 2) = m.second(2, 1) = a.y * h * zc;
+  return m;
+}
+
+ClipperLib::Paths rectangle(double x0, double y0, double x1, double y1) {
+  return {{to_point(x0, y0), to_point(x1, y0), to_point(x1, y1), to_point(x0, y1)}};
+}
+
+}  // namespace
+
+std::string_view rules_name(ShellRules rules) {
+  return rules == ShellRules::kCuraEngine ? "cura-engine" : "prusa-slicer";
+}
+
+ShellRules rules_for_slicer(std::string_view slicer) {
+  return slicer == "cura-engine" ? ShellRules::kCuraEngine : ShellRules::kPrusaSlicer;
+}
+
+PrintedPart print_part(const mesh::TriangleMesh& part, const print_model::PrintProfile& print,
+                       ShellRules rules, const ProgressFn& progress) {
+  assert(print.layer_height_mm > 0 && print.first_layer_height() > 0);
+  PrintedPart out;
+  out.rules = rules;
+  if (part.empty()) return out;
+  const mesh::BoundingBox box = mesh::bounding_box(part);
+  out.layers =
+      plan_layers(box.min.z(), box.size().z(), print.first_layer_height(), print.layer_height_mm);
+  std::vector<double> slice_z;
+  slice_z.reserve(out.layers.size());
+  for (const PrintedLayer& l : out.layers) slice_z.push_back(l.slice_mm);
+  std::vector<ClipperLib::Paths> outlines = slice_mesh(part, slice_z, progress);
+  std::vector<LayerShape> shapes(out.layers.size());
+  for (std::size_t i = 0; i < shapes.size(); ++i)
+    shapes[i] = {out.layers[i].top_mm - out.layers[i].bottom_mm, std::move(outlines[i])};
+  report_progress(progress, "walls and skins", 0.0);
+  const std::vector<ClipperLib::Paths> sparse = sparse_areas(shapes, print, rules);
+  const std::vector<ClipperLib::Paths> doubled = doubled_bands(shapes, print, rules);
+  const std::vector<ClipperLib::Paths> bridged = bridged_areas(shapes, sparse, print, rules);
+  report_progress(progress, "walls and skins", 1.0);
+  for (std::size_t i = 0; i < shapes.size(); ++i) {
+    out.layers[i].outline = to_loops(shapes[i].outline);
+    out.layers[i].sparse = to_loops(sparse[i]);
+    out.layers[i].doubled = to_loops(doubled[i]);
+    out.layers[i].bridged = to_loops(bridged[i]);
+    out.layers[i].bridge_excess_mm = bridge_excess_mm(print, shapes[i].height_mm);
+  }
+  return out;
+}
+
+mass::Moments solid_moments(const PrintedPart& part) {
+  mass::Moments m;
+  for (const PrintedLayer& l : part.layers)
+    m += prism(area_moments(l.outline), l.bottom_mm, l.top_mm);
+  return m;
+}
+
+mass::Moments doubled_moments(const PrintedPart& part) {
+  mass::Moments m;
+  for (const PrintedLayer& l : part.layers)
+    m += prism(area_moments(l.doubled), l.bottom_mm, l.top_mm);
+  return m;
+}
+
+mass::Moments bridge_moments(const PrintedPart& part) {
+  mass::Moments m;
+  for (const PrintedLayer& l : part.layers) {
+    const double h = l.top_mm - l.bottom_mm;
+    if (h > 0 && !l.bridged.empty())
+      m += (l.bridge_excess_mm / h) * prism(area_moments(l.bridged), l.bottom_mm, l.top_mm);
+  }
+  return m;
+}
+
+mass::Moments sparse_total(const PrintedPart& part) {
+  mass::Moments m;
+  for (const PrintedLayer& l : part.layers)
+    m += prism(area_moments(l.sparse), l.bottom_mm, l.top_mm);
+  return m;
+}
+
+std::vector<mass::Moments> sparse_moments(const PrintedPart& part, const mass::Grid& g) {
+  std::vector<mass::Moments> cells(g.size());
+  for (const PrintedLayer& l : part.layers) {
+    if (l.sparse.empty()) continue;
+    const int k = static_cast<int>(std::floor((l.slice_mm - g.origin.z()) / g.cell_mm));
+    if (k < 0 || k >= g.nz) continue;
+    const ClipperLib::Paths sparse = to_paths(l.sparse);
+    const double x0 = g.origin.x(), y0 = g.origin.y(), c = g.cell_mm;
+    for (int j = 0; j < g.ny; ++j) {
+      const ClipperLib::Paths row =
+          intersection_of(sparse, rectangle(x0, y0 + j * c, x0 + g.nx * c, y0 + (j + 1) * c));
+      if (row.empty()) continue;
+      for (int i = 0; i < g.nx; ++i) {
+        const ClipperLib::Paths cell = intersection_of(
+            row, rectangle(x0 + i * c, y0 + j * c, x0 + (i + 1) * c, y0 + (j + 1) * c));
+        if (cell.empty()) continue;
+        cells[g.index(i, j, k)] += prism(area_moments(cell), l.bottom_mm, l.top_mm);
+      }
+    }
+  }
+  return cells;
+}
+
+}  // namespace rolypoly::layer_model
