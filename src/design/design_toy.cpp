@@ -9,8 +9,8 @@
 
 #include "design/base_mesh.h"
 #include "design/infill_lp.h"
+#include "design/upper_print_model.h"
 #include "mass/cell_moments.h"
-#include "mass/infill_samples.h"
 #include "mass/mass_properties.h"
 
 namespace rolypoly::design {
@@ -24,11 +24,11 @@ struct Sizes {
   double cell_mm;
 };
 
-// The lattice resolves the shell (spacing ≤ wall, so sample cubes never poke out of U);
-// cells are a whole number of lattice steps, so finer grids bin the very same samples.
-Sizes choose_sizes(const DesignSettings& s, double height_mm, double wall_mm) {
-  double lattice = s.lattice_mm > 0 ? s.lattice_mm : std::clamp(height_mm / 120.0, 0.3, 0.8);
-  lattice = std::min(lattice, wall_mm);
+// Cells are a whole number of lattice steps: of layers for the layer model, so a cell's faces
+// lie on layer boundaries, never on the heights where the slicer cuts the layers (their
+// middles); of the 3D-shell model's lattice, so finer grids bin the very same samples.
+Sizes choose_sizes(const DesignSettings& s, double height_mm) {
+  const double lattice = shell_lattice_mm(s, height_mm);
   const double target = s.cell_mm > 0 ? s.cell_mm : std::clamp(height_mm / 16.0, 2.0, 10.0);
   const double steps = std::max(1.0, std::round(target / lattice));
   return {lattice, steps * lattice};
@@ -102,7 +102,8 @@ mesh::TriangleMesh cells_mesh(const mass::Grid& g, const std::vector<std::size_t
 namespace {
 
 // U's regions: the sparse-infill part of each grid cell that has any, in U's frame
-// (anchored at the interface), with U's solid and the shell around them.
+// (anchored at the interface), with U's solid as the slicer's layers print it and the shell
+// around them (docs/layer_model.md).
 struct UpperRegions {
   mass::Moments solid;
   mass::Grid grid;
@@ -112,15 +113,14 @@ struct UpperRegions {
   mass::Moments shell() const { return solid - infill_total; }
 };
 
-UpperRegions upper_regions(const PreparedUpper& upper, const mass::ShellThickness& shell,
-                           const Sizes& sizes, const ProgressFn& progress) {
+UpperRegions upper_regions(const PreparedUpper& upper, const DesignSettings& s, const Sizes& sizes,
+                           const ProgressFn& progress) {
   UpperRegions r;
-  r.solid = mass::solid_moments(upper.mesh);
-  const mass::InfillSamples samples =
-      mass::sample_infill(upper.mesh, Vec3::Zero(), sizes.lattice_mm, shell, progress);
   const mesh::BoundingBox box = mesh::bounding_box(upper.mesh);
   r.grid = mass::grid_covering(box.min, box.max, sizes.cell_mm, Vec3::Zero(), 0.0);
-  const std::vector<mass::Moments> cell_infill = mass::bin_samples(samples, r.grid);
+  PrintedUpper printed = print_upper(upper.mesh, s, r.grid, sizes.lattice_mm, progress);
+  r.solid = printed.solid;
+  const std::vector<mass::Moments>& cell_infill = printed.sparse;
   for (std::size_t c = 0; c < cell_infill.size(); ++c) {
     if (cell_infill[c].zeroth <= 0) continue;
     r.cells.push_back(c);
@@ -130,21 +130,26 @@ UpperRegions upper_regions(const PreparedUpper& upper, const mass::ShellThicknes
   return r;
 }
 
-// The lattice and grid counts over U's bounding box, refused before any memory is taken.
+// The layer, lattice and grid counts over U's bounding box, refused before any memory is
+// taken (the lattice only for the 3D-shell model).
 Status check_work(const PreparedUpper& upper, const DesignSettings& s, const Sizes& sizes) {
   const Vec3 size = mesh::bounding_box(upper.mesh).size();
   auto count = [&](double step) {
     return (size.x() / step + 1) * (size.y() / step + 1) * (size.z() / step + 1);
   };
-  const double points = count(sizes.lattice_mm), cells = count(sizes.cell_mm);
-  if (points > s.max_lattice_points || cells > s.max_grid_cells)
+  const double layers = size.z() / s.print.layer_height_mm + 1, cells = count(sizes.cell_mm);
+  const double points = shell_model(s) == "3d shell" ? count(sizes.lattice_mm) : 0.0;
+  if (layers > s.max_layers || cells > s.max_grid_cells || points > s.max_lattice_points)
     return make_error(
         ErrorCode::kLimit,
-        fmt::format("U is {:.0f} × {:.0f} × {:.0f} mm: its infill lattice would have {:.2g} points "
-                    "and its region grid {:.2g} cells (limits {:.2g} and {:.2g}); is the model in "
-                    "the units it was read in? Check --units, or give --height",
-                    size.x(), size.y(), size.z(), points, cells, s.max_lattice_points,
-                    s.max_grid_cells));
+        fmt::format("U is {:.0f} × {:.0f} × {:.0f} mm: it would print in {:.0f} layers of {:g} mm "
+                    "and its region grid would have {:.2g} cells{} (limits {:.0f} layers, {:.2g} "
+                    "cells{}); is the model in the units it was read in? Check --units, or give "
+                    "--height",
+                    size.x(), size.y(), size.z(), layers, s.print.layer_height_mm, cells,
+                    points > 0 ? fmt::format(", its infill lattice {:.2g} points", points) : "",
+                    s.max_layers, s.max_grid_cells,
+                    points > 0 ? fmt::format(", {:.2g} points", s.max_lattice_points) : ""));
   return ok_status();
 }
 
@@ -416,19 +421,18 @@ Status finish_design(const DesignProblem& p, const Alternation& a, Design& d) {
 
 Result<Design> design_toy(const PreparedUpper& upper, const DesignSettings& s,
                           const ProgressFn& progress) {
-  const mass::ShellThickness shell{s.print.wall_thickness_mm(), s.print.top_thickness_mm(),
-                                   s.print.bottom_thickness_mm()};
-  const Sizes sizes = choose_sizes(s, upper.height_mm, shell.wall_mm);
+  const Sizes sizes = choose_sizes(s, upper.height_mm);
   if (Status bounded = check_work(upper, s, sizes); !bounded) return bounded.error();
   report_progress(progress, "mass properties", 0.0);
   DesignProblem p(upper, s);
   p.rho_u = s.upper_density_g_cm3() / 1000.0;
   p.rho_l = s.base_density_g_cm3() / 1000.0;
-  p.regions = upper_regions(upper, shell, sizes, progress);
+  p.regions = upper_regions(upper, s, sizes, progress);
   Design start;
   start.upper = upper;
   start.notes = upper.notes;
   start.lattice_mm = sizes.lattice_mm;
+  start.shell_rules = shell_model(s);
   start.upper_density_g_cm3 = s.upper_density_g_cm3();
   start.base_density_g_cm3 = s.base_density_g_cm3();
   start.upper_volume_mm3 = p.regions.solid.zeroth;

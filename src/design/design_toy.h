@@ -32,11 +32,12 @@ struct DesignSettings {
   double max_infill_percent = 100.0;
   double margin = 0.9;      // 2a·c_M ≤ margin
   double cell_mm = 0.0;     // region grid cell; 0: from the toy's size
-  double lattice_mm = 0.0;  // infill sampling lattice; 0: from the toy's size
+  double lattice_mm = 0.0;  // cells are a whole number of these; 0: the layer height
   int max_rounds = 30;
   // Bounds on the work, checked before it starts (README "Limits on untrusted input"): the
-  // infill sampling lattice over U's bounding box, and the region grid.
-  double max_lattice_points = 1.5e8;
+  // layers U prints in, the 3D-shell model's lattice and the region grid over U's bounding box.
+  double max_layers = 5000;
+  double max_lattice_points = 1.5e8;  // the 3D-shell model's (CuraEngine designs)
   double max_grid_cells = 2e6;
   std::optional<WeightSpec> weight;  // a weight in a pocket of L (--weight-pocket)
 
@@ -72,6 +73,7 @@ struct Design {
   double upper_volume_mm3 = 0.0;
   double base_volume_mm3 = 0.0;
   double lattice_mm = 0.0;
+  std::string shell_rules;             // whose rules the layer model used ("prusa-slicer")
   std::optional<WeightPocket> pocket;  // the weight's cavity in L, placed for `base`
   int rounds = 0;                      // Phase 1 / Phase 2 alternations
   double upper_density_g_cm3 = 0.0;    // the densities the mass model used (printed)
@@ -81,7 +83,7 @@ struct Design {
 };
 
 // Preconditions: upper.mesh is a closed solid; settings profiles are valid.
-// Fails with kLimit, before any work, when the lattice or the grid would exceed the settings'
+// Fails with kLimit, before any work, when the layers or the grid would exceed the settings'
 // bounds (a model in the wrong units); with kInfeasible when no base meets the constraints, or L
 // cannot hold the weight (message says what to change). With a weight, both phases and the check
 // count it and the plastic its cavity removes; base_toy has the cavity.

@@ -137,6 +137,7 @@ json settings_json(const SettingsRecord& s) {
             {"nozzle_mm", p.nozzle_mm},
             {"line_width_mm", p.line_width_mm},
             {"layer_height_mm", p.layer_height_mm},
+            {"first_layer_height_mm", p.first_layer_height()},
             {"perimeters", p.perimeters},
             {"top_layers", p.top_layers},
             {"bottom_layers", p.bottom_layers},
@@ -168,6 +169,7 @@ json settings_json(const SettingsRecord& s) {
           {"margin_limit", s.margin_limit},
           {"cell_mm", s.cell_mm},
           {"lattice_mm", s.lattice_mm},
+          {"shell_rules", s.shell_rules},
           {"cut_height_mm", s.cut_height_mm},
           {"peg_enabled", s.peg_enabled}};
 }
@@ -417,6 +419,8 @@ SettingsRecord read_settings(const Node& n) {
   s.print.nozzle_mm = p["nozzle_mm"].number(0.05, 5);
   s.print.line_width_mm = p["line_width_mm"].number(0.05, 5);
   s.print.layer_height_mm = p["layer_height_mm"].number(0.01, 2);
+  if (p.has_value("first_layer_height_mm"))
+    s.print.first_layer_height_mm = p["first_layer_height_mm"].number(0.01, 2);
   s.print.perimeters = p["perimeters"].int32(0, 100);
   s.print.top_layers = p["top_layers"].int32(0, 1000);
   s.print.bottom_layers = p["bottom_layers"].int32(0, 1000);
@@ -447,6 +451,7 @@ SettingsRecord read_settings(const Node& n) {
   s.margin_limit = n["margin_limit"].number(0, 1);
   s.cell_mm = n["cell_mm"].number(0, kHuge);
   s.lattice_mm = n["lattice_mm"].number(0, kHuge);
+  s.shell_rules = optional_text(n, "shell_rules");
   s.cut_height_mm = n["cut_height_mm"].number(0, kHuge);
   s.peg_enabled = n["peg_enabled"].boolean();
   return s;

@@ -63,6 +63,7 @@ struct SettingsRecord {
   double min_infill_percent = 10.0, max_infill_percent = 100.0;
   double margin_limit = 0.9;  // 2a·c_M ≤ margin_limit
   double cell_mm = 0.0, lattice_mm = 0.0, cut_height_mm = 0.0;
+  std::string shell_rules;  // the layer model's: "prusa-slicer" or "cura-engine"
   bool peg_enabled = true;
 };
 

@@ -68,6 +68,7 @@ DesignRecord make_design_record(const design::Design& d, const DesignInputs& in,
   r.settings.margin_limit = s.margin;
   r.settings.cell_mm = d.grid.cell_mm;
   r.settings.lattice_mm = d.lattice_mm;
+  r.settings.shell_rules = d.shell_rules;
   r.settings.cut_height_mm = d.upper.cut_height_mm;
   r.settings.peg_enabled = in.upper.peg.enabled;
 

@@ -6,23 +6,20 @@
 #include <map>
 
 #include "design/infill_lp.h"
-#include "mass/infill_samples.h"
+#include "design/upper_print_model.h"
 
 namespace rolypoly::verify {
 namespace {
 
-// The design's sparse-infill interior per grid cell, toy frame: the same samples and grid
+// The design's sparse-infill interior per grid cell, toy frame: the same model and grid
 // design_toy used (U's frame, lifted by the base height and U's shift).
 std::vector<mass::Moments> cell_interiors(const design::Design& d,
                                           const design::DesignSettings& s) {
-  const mass::ShellThickness shell{s.print.wall_thickness_mm(), s.print.top_thickness_mm(),
-                                   s.print.bottom_thickness_mm()};
   const Vec3 to_toy(d.shift_mm.x(), d.shift_mm.y(), d.base.height_mm());
   mass::Grid grid_u = d.grid;
   grid_u.origin -= to_toy;
-  const mass::InfillSamples samples =
-      mass::sample_infill(d.upper.mesh, Vec3::Zero(), d.lattice_mm, shell);
-  std::vector<mass::Moments> cells = mass::bin_samples(samples, grid_u);
+  std::vector<mass::Moments> cells =
+      design::print_upper(d.upper.mesh, s, grid_u, d.lattice_mm).sparse;
   for (mass::Moments& m : cells) m = m.translated(to_toy);
   return cells;
 }

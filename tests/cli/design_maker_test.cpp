@@ -114,8 +114,7 @@ TEST(DesignMaker, AFileInMicrometresIsCaughtAtOnceAndTheUnitsAreNamed) {
 }
 
 // On a printer large enough to take it, the same model is refused by the work bound
-// (exit 3, the limit named) before the lattice is allocated: 5e9 points would take over
-// 100 GB.
+// (exit 3, the limit named) before the layer model starts: 1.7 m is 8,600 layers of 0.2 mm.
 TEST(DesignMaker, WorkIsBoundedBeforeItStarts) {
   test::TempDir dir;
   const std::string big = scaled_spot(dir, 1000.0, "spot_m.stl");  // 1.7 m tall as mm
@@ -124,7 +123,7 @@ TEST(DesignMaker, WorkIsBoundedBeforeItStarts) {
   const test::CommandResult r =
       design_upright(big, dir.file("o"), {"--printer", dir.file("huge.json"), "-q"});
   EXPECT_EQ(r.exit_code, 3) << r.err;
-  EXPECT_NE(r.err.find("lattice would have"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("it would print in 8"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("limits"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("warning: the model is 17"), std::string::npos) << r.err;
 }
