@@ -48,6 +48,7 @@ verify::CalibrationCube cube_for(const CalibrateArgs& args) {
   verify::CalibrationCube cube;
   cube.side_mm = args.side_mm;
   cube.line_width_mm = args.slicer == "cura-engine" ? 0.4 : 0.45;
+  cube.rules = layer_model::rules_for_slicer(args.slicer);
   return cube;
 }
 

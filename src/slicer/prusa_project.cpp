@@ -148,6 +148,8 @@ std::optional<std::string> prusa_project_config(const Plate& plate) {
   const std::string w = number_text(plate.printer.bed_x_mm),
                     d = number_text(plate.printer.bed_y_mm);
   line("bed_shape", fmt::format("0x0,{0}x0,{0}x{1},0x{1}", w, d));
+  // PrusaSlicer's own default first layer is 0.35 mm; the layer model prints the profile's.
+  line("first_layer_height", number_text(plate.print.first_layer_height()));
   if (plate.printer.max_height_mm > 0)
     line("max_print_height", number_text(plate.printer.max_height_mm));
   line("nozzle_diameter",

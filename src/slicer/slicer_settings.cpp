@@ -38,6 +38,15 @@ Result<const PatternNames*> find_pattern(std::string_view pattern) {
 
 bool solid(double percent) { return percent >= 100.0 - 1e-9; }
 
+// A solid region's infill as solid infill in every layer: left as 100 % sparse infill,
+// PrusaSlicer lays it beside the solid infill of its top and bottom skins and vertical
+// shells with a gap of about a line's width at every seam (2.2 % of a base's volume missing,
+// docs/layer_model.md); as one solid infill it lays the layers' volume.
+Settings solid_region_settings(double fill_percent) {
+  if (!solid(fill_percent)) return {};
+  return {{"fill_pattern", "rectilinear"}, {"solid_infill_every_layers", "1"}};
+}
+
 }  // namespace
 
 Result<std::string> prusa_fill_pattern(std::string_view pattern) {
@@ -109,15 +118,16 @@ Result<Settings> prusa_object_settings(const print_model::PrintProfile& print,
       {"infill_extrusion_width", width},
       {"solid_infill_extrusion_width", width},
       {"top_infill_extrusion_width", width},
-      {"fill_pattern", solid(fill_percent) ? std::string("rectilinear") : *pattern},
       {"fill_density", percent_text(fill_percent)},
   };
+  if (!solid(fill_percent)) s.push_back({"fill_pattern", *pattern});
+  for (const auto& kv : solid_region_settings(fill_percent)) s.push_back(kv);
   return s;
 }
 
 Settings prusa_modifier_settings(double fill_percent) {
   Settings s = {{"fill_density", percent_text(fill_percent)}};
-  if (solid(fill_percent)) s.push_back({"fill_pattern", "rectilinear"});
+  for (const auto& kv : solid_region_settings(fill_percent)) s.push_back(kv);
   return s;
 }
 
@@ -192,7 +202,7 @@ Settings cura_global_settings(const print_model::PrintProfile& print,
       {"machine_height", number_text(printer.max_height_mm)},
       {"machine_nozzle_size", number_text(printer.nozzle_mm)},
       {"layer_height", number_text(print.layer_height_mm)},
-      {"layer_height_0", number_text(print.layer_height_mm)},
+      {"layer_height_0", number_text(print.first_layer_height())},
   };
 }
 

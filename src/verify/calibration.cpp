@@ -9,7 +9,12 @@
 namespace rolypoly::verify {
 
 double CalibrationCube::interior_mm3() const {
-  const double across = std::max(0.0, side_mm - 2.0 * perimeters * line_width_mm);
+  print_model::PrintProfile print;
+  print.perimeters = perimeters;
+  print.line_width_mm = line_width_mm;
+  print.layer_height_mm = layer_height_mm;
+  const double inset = layer_model::fill_inset_mm(rules, print, layer_height_mm);
+  const double across = std::max(0.0, side_mm - 2.0 * inset);
   const double tall = std::max(0.0, side_mm - (top_layers + bottom_layers) * layer_height_mm);
   return across * across * tall;
 }

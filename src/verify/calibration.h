@@ -1,15 +1,16 @@
 #pragma once
 // Measured-density profiles (docs/print-model.md, "Measured-density profiles"): what volume
-// fraction a slicer's nominal infill % really deposits. A calibration cube of side s, sliced with p
-// perimeters of line width w and t top / b bottom layers of height l, has the interior that sparse
-// infill fills, (s − 2pw)² (s − (t + b) l): the same shell model the design uses
-// (print_model::PrintProfile). Its measured fraction is the G-code's sparse-infill volume
-// over that interior, or, from a weighed cube, (mass / ρ − shell volume) over it.
+// fraction a slicer's nominal infill % really deposits. A calibration cube of side s, sliced with
+// t top / b bottom layers of height l, has the interior that sparse infill fills,
+// (s − 2d)² (s − (t + b) l), d the slicer's fill inset (layer_model::fill_inset_mm): the same
+// layer model the design uses. Its measured fraction is the G-code's sparse-infill volume over
+// that interior, or, from a weighed cube, (mass / ρ − shell volume) over it.
 
 #include <string>
 #include <vector>
 
 #include "core/result.h"
+#include "layer_model/printed_part.h"
 #include "print_model/profiles.h"
 
 namespace rolypoly::verify {
@@ -20,6 +21,7 @@ struct CalibrationCube {
   double line_width_mm = 0.45;
   double layer_height_mm = 0.2;
   int top_layers = 5, bottom_layers = 4;
+  layer_model::ShellRules rules = layer_model::ShellRules::kPrusaSlicer;
 
   double interior_mm3() const;
   double shell_mm3() const { return side_mm * side_mm * side_mm - interior_mm3(); }

@@ -60,6 +60,9 @@ TEST(Slicer, PrusaObjectSettingsCarryTheShellTheMassModelAssumed) {
   // PrusaSlicer refuses sparse patterns at 100 %.
   EXPECT_EQ(value_of(*prusa_object_settings(p, 100), "fill_pattern"), "rectilinear");
   EXPECT_EQ(value_of(prusa_modifier_settings(100), "fill_pattern"), "rectilinear");
+  // One solid infill in every layer of a solid region, no seams against its skins.
+  EXPECT_EQ(value_of(*prusa_object_settings(p, 100), "solid_infill_every_layers"), "1");
+  EXPECT_EQ(value_of(prusa_modifier_settings(100), "solid_infill_every_layers"), "1");
   EXPECT_EQ(value_of(prusa_modifier_settings(37.6), "fill_pattern"), "<absent>");
 }
 

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -19,9 +22,14 @@ bool have_program(const std::string& name) {
   return std::system(("command -v " + name + " >/dev/null 2>&1").c_str()) == 0;
 }
 
-TEST(CalibrateCube, InteriorIsTheDesignShellModel) {
-  CalibrationCube cube;  // 30 mm, 2 × 0.45 mm walls, 5 + 4 layers of 0.2 mm
-  EXPECT_NEAR(cube.interior_mm3(), 28.2 * 28.2 * 28.2, 1e-9);
+TEST(CalibrateCube, InteriorIsTheLayerModelsInfillArea) {
+  CalibrationCube cube;  // 30 mm, 2 × 0.45 mm walls, 5 + 4 layers of 0.2 mm, PrusaSlicer
+  // PrusaSlicer's fill area starts 0.225 + 1.25 spacings in (spacing 0.45 − 0.2(1 − π/4)).
+  const double inset = 0.225 + 1.25 * (0.45 - 0.2 * (1 - std::numbers::pi / 4));
+  EXPECT_NEAR(cube.interior_mm3(), std::pow(30 - 2 * inset, 2) * 28.2, 1e-9);
+  CalibrationCube cura = cube;
+  cura.rules = layer_model::ShellRules::kCuraEngine;  // inside two whole line widths
+  EXPECT_NEAR(cura.interior_mm3(), 28.2 * 28.2 * 28.2, 1e-9);
   EXPECT_NEAR(cube.shell_mm3() + cube.interior_mm3(), 27000.0, 1e-9);
   EXPECT_NEAR(point_from_sparse(cube, 20, 0.2 * cube.interior_mm3()).fraction, 0.2, 1e-12);
   // A weighed cube: shell solid plus 30 % of the interior, PLA.
