@@ -85,12 +85,15 @@ TEST_P(DesignSlicerLoop, BringsTheAsSlicedCentreOfMassOntoTheAxisInAtMostThreeRo
   EXPECT_NEAR(j["toy"]["center_of_mass_mm"][2].get<double>(),
               design["result"]["mass"]["center_of_mass_mm"][2].get<double>(), 0.5);
   // The modifiers land where designed: each region holding a real share of the infill gets
-  // its predicted sparse deposit within 10 % (one-cell regions of a few mm³ are noise).
+  // its predicted sparse deposit within 10 % (one-cell regions of a few mm³ are noise); a
+  // solid one within 15 %, as slice_command_test's regions (its solid infill meets the skins
+  // and vertical shells in its cells, which the layer model counts with the shell).
   double total = 0.0;
   for (const auto& r : j["regions"]) total += r["predicted_sparse_mm3"].get<double>();
   for (const auto& r : j["regions"]) {
     if (r["predicted_sparse_mm3"].get<double>() > 0.05 * total) {
-      EXPECT_NEAR(r["ratio"].get<double>(), 1.0, 0.10) << r.dump();
+      const bool solid = r["nominal_infill_percent"].get<double>() >= 100.0 - 1e-9;
+      EXPECT_NEAR(r["ratio"].get<double>(), 1.0, solid ? 0.15 : 0.10) << r.dump();
     }
   }
 }

@@ -201,11 +201,13 @@ TEST_F(PostprocessPrusaSlicer, AFailingCheckFailsTheSlicersExportWithOurMessage)
   EXPECT_NE((s.out + s.err).find("would not right itself"), std::string::npos) << s.out << s.err;
 }
 
+// Leaning is measured against --max-lean: a hundredth of a degree makes this toy (sliced
+// without the loop, a few hundredths of a millimetre off the axis at best) one that leans.
 TEST_F(PostprocessPrusaSlicer, ALeaningToyFailsTheSlicersExportNamingTheLean) {
   const std::string out = folder_ + "/leans.gcode";
   test::CommandResult s =
       test::run_command({"prusa-slicer", "--export-gcode", "--dont-arrange", "--post-process",
-                         kCli + " postprocess", "-o", out, folder_ + "/toy.3mf"});
+                         kCli + " postprocess --max-lean 0.01", "-o", out, folder_ + "/toy.3mf"});
   EXPECT_NE(s.exit_code, 0);
   const std::string said = s.out + s.err;
   EXPECT_NE(said.find("rights itself but leans"), std::string::npos) << said;
