@@ -88,35 +88,38 @@ PrintedPart print_part(const mesh::TriangleMesh& part, const print_model::PrintP
   return out;
 }
 
-mass::Moments solid_moments(const PrintedPart& part) {
+namespace {
+
+// Σ over the layers of w(layer) × the prism of its `loops`.
+template <typename Weight>
+mass::Moments layer_prisms(const PrintedPart& part, Loops PrintedLayer::*loops, Weight weight) {
   mass::Moments m;
   for (const PrintedLayer& l : part.layers)
-    m += prism(area_moments(l.outline), l.bottom_mm, l.top_mm);
+    if (!(l.*loops).empty()) m += weight(l) * prism(area_moments(l.*loops), l.bottom_mm, l.top_mm);
   return m;
+}
+
+double whole(const PrintedLayer&) { return 1.0; }
+
+}  // namespace
+
+mass::Moments solid_moments(const PrintedPart& part) {
+  return layer_prisms(part, &PrintedLayer::outline, whole);
 }
 
 mass::Moments doubled_moments(const PrintedPart& part) {
-  mass::Moments m;
-  for (const PrintedLayer& l : part.layers)
-    m += prism(area_moments(l.doubled), l.bottom_mm, l.top_mm);
-  return m;
+  return layer_prisms(part, &PrintedLayer::doubled, whole);
 }
 
 mass::Moments bridge_moments(const PrintedPart& part) {
-  mass::Moments m;
-  for (const PrintedLayer& l : part.layers) {
+  return layer_prisms(part, &PrintedLayer::bridged, [](const PrintedLayer& l) {
     const double h = l.top_mm - l.bottom_mm;
-    if (h > 0 && !l.bridged.empty())
-      m += (l.bridge_excess_mm / h) * prism(area_moments(l.bridged), l.bottom_mm, l.top_mm);
-  }
-  return m;
+    return h > 0 ? l.bridge_excess_mm / h : 0.0;
+  });
 }
 
 mass::Moments sparse_total(const PrintedPart& part) {
-  mass::Moments m;
-  for (const PrintedLayer& l : part.layers)
-    m += prism(area_moments(l.sparse), l.bottom_mm, l.top_mm);
-  return m;
+  return layer_prisms(part, &PrintedLayer::sparse, whole);
 }
 
 std::vector<mass::Moments> sparse_moments(const PrintedPart& part, const mass::Grid& g) {

@@ -15,13 +15,8 @@ namespace rolypoly::design {
 namespace {
 
 mesh::TriangleMesh tower_with_arm() {
-  mesh::TriangleMesh m = test::box_mesh(Vec3(-10, -10, 0), Vec3(10, 10, 50));
-  const mesh::TriangleMesh arm = test::box_mesh(Vec3(10, -5, 30), Vec3(24, 5, 40));
-  const auto offset = static_cast<std::uint32_t>(m.vertices.size());
-  m.vertices.insert(m.vertices.end(), arm.vertices.begin(), arm.vertices.end());
-  for (mesh::Triangle t : arm.triangles)
-    m.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
-  return m;
+  return test::merged(test::box_mesh(Vec3(-10, -10, 0), Vec3(10, 10, 50)),
+                      test::box_mesh(Vec3(10, -5, 30), Vec3(24, 5, 40)));
 }
 
 print_model::Material copper_fill() {

@@ -9,15 +9,6 @@
 namespace rolypoly::design {
 namespace {
 
-mesh::TriangleMesh merged(const mesh::TriangleMesh& a, const mesh::TriangleMesh& b) {
-  mesh::TriangleMesh m = a;
-  const auto offset = static_cast<std::uint32_t>(m.vertices.size());
-  m.vertices.insert(m.vertices.end(), b.vertices.begin(), b.vertices.end());
-  for (mesh::Triangle t : b.triangles)
-    m.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
-  return m;
-}
-
 Result<Design> design_of(const mesh::TriangleMesh& solid, const DesignSettings& settings) {
   Result<PreparedUpper> upper = prepare_upper(solid, {});
   if (!upper) return upper.error();
@@ -41,7 +32,7 @@ TEST(DesignToy, AsymmetricShapeIsBroughtOntoTheAxis) {
   // A tower with a heavy arm sticking out to +x: uniform infill would lean it.
   const mesh::TriangleMesh tower = test::box_mesh(Vec3(-10, -10, 0), Vec3(10, 10, 50));
   const mesh::TriangleMesh arm = test::box_mesh(Vec3(10, -5, 30), Vec3(25, 5, 40));
-  Result<Design> d = design_of(merged(tower, arm), test::pla_settings());
+  Result<Design> d = design_of(test::merged(tower, arm), test::pla_settings());
   ASSERT_TRUE(d) << d.error().describe();
   EXPECT_LT(d->check.off_axis_mm, 0.01);
   EXPECT_TRUE(d->check.rights_itself());
@@ -68,7 +59,7 @@ TEST(DesignToy, VerificationMatchesTheMeshesAndDensities) {
 TEST(DesignToy, HalvingTheCellSizeMovesTheCentreOfMassLessThanFiveHundredthsOfAMillimetre) {
   const mesh::TriangleMesh tower = test::box_mesh(Vec3(-10, -10, 0), Vec3(10, 10, 48));
   const mesh::TriangleMesh arm = test::box_mesh(Vec3(10, -5, 28), Vec3(22, 5, 38));
-  const mesh::TriangleMesh shape = merged(tower, arm);
+  const mesh::TriangleMesh shape = test::merged(tower, arm);
   DesignSettings coarse = test::pla_settings();
   coarse.lattice_mm = 0.5;
   coarse.cell_mm = 4.0;

@@ -22,15 +22,6 @@ print_model::PrintProfile standard_print() {
   return p;
 }
 
-mesh::TriangleMesh joined(const mesh::TriangleMesh& a, const mesh::TriangleMesh& b) {
-  mesh::TriangleMesh m = a;
-  const auto base = static_cast<std::uint32_t>(m.vertices.size());
-  m.vertices.insert(m.vertices.end(), b.vertices.begin(), b.vertices.end());
-  for (mesh::Triangle t : b.triangles)
-    m.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
-  return m;
-}
-
 // PrusaSlicer's fill area of a 2-perimeter wall, by hand: the inner perimeter's centre line
 // is half a line width and a spacing in (spacing = w − h(1 − π/4)); the fill area starts half
 // a spacing further in, less the 25 % infill overlap of that half spacing and half the solid
@@ -78,7 +69,7 @@ TEST(PrintedPart, CurasBoxHasItsWallsOfWholeLineWidths) {
 TEST(PrintedPart, OverlappingShellsPrintAsTheirUnion) {
   const mesh::TriangleMesh a = test::box_mesh(Vec3(0, 0, 0), Vec3(20, 20, 10));
   const mesh::TriangleMesh b = test::box_mesh(Vec3(10, 10, 0), Vec3(30, 30, 10));
-  const PrintedPart p = print_part(joined(a, b), standard_print(), ShellRules::kPrusaSlicer);
+  const PrintedPart p = print_part(test::merged(a, b), standard_print(), ShellRules::kPrusaSlicer);
   EXPECT_NEAR(solid_moments(p).zeroth, (400.0 + 400.0 - 100.0) * 10.0, 1e-6);
 }
 
@@ -89,7 +80,7 @@ TEST(PrintedPart, ASlopeGetsSolidInfillUnderItThatAStraightWallDoesNot) {
   const mesh::TriangleMesh lower = test::box_mesh(Vec3(0, 0, 0), Vec3(30, 30, 5));
   const mesh::TriangleMesh upper = test::box_mesh(Vec3(5, 5, 5), Vec3(25, 25, 10));
   const PrintedPart p =
-      print_part(joined(lower, upper), standard_print(), ShellRules::kPrusaSlicer);
+      print_part(test::merged(lower, upper), standard_print(), ShellRules::kPrusaSlicer);
   // Layer 24 (z 4.8–5.0) is the terrace's top layer; below it layers 20–23 lie under the
   // terrace ring, which they print solid (the ring grown by 1.05 spacings), while the middle,
   // under the upper box, stays sparse.

@@ -1,6 +1,7 @@
 #include "support/solids.h"
 
 #include <cmath>
+#include <cstdint>
 
 namespace rolypoly::test {
 
@@ -79,6 +80,15 @@ mesh::TriangleMesh cylinder_mesh(double radius, double z0, double z1, int slices
     m.triangles.push_back({bottom, b1, b0});
     m.triangles.push_back({bottom + 1, t0, t1});
   }
+  return m;
+}
+
+mesh::TriangleMesh merged(const mesh::TriangleMesh& a, const mesh::TriangleMesh& b) {
+  mesh::TriangleMesh m = a;
+  const auto offset = static_cast<std::uint32_t>(m.vertices.size());
+  m.vertices.insert(m.vertices.end(), b.vertices.begin(), b.vertices.end());
+  for (mesh::Triangle t : b.triangles)
+    m.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
   return m;
 }
 

@@ -11,5 +11,7 @@ mesh::TriangleMesh uv_sphere(double radius, int slices, int stacks);
 mesh::TriangleMesh paraboloid_mesh(double a, double r, int slices, int rings);
 // Closed cylinder around the z axis from z0 to z1.
 mesh::TriangleMesh cylinder_mesh(double radius, double z0, double z1, int slices);
+// Both meshes' triangles in one mesh (shells not joined: they may overlap).
+mesh::TriangleMesh merged(const mesh::TriangleMesh& a, const mesh::TriangleMesh& b);
 
 }  // namespace rolypoly::test
