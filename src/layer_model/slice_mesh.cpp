@@ -86,8 +86,15 @@ ClipperLib::Paths chain_loops(const std::vector<Segment>& segments) {
   return loops;
 }
 
+// Cracks closed, then vertices within PrusaSlicer's G-code resolution (0.0125 mm) of their
+// neighbours' line dropped: a fine mesh's sections carry a vertex every few hundredths of a
+// millimetre, which every boolean and offset would otherwise walk (bunny_576k at 100 mm:
+// design 31.5 s of CPU without, 8.4 s with; U's volume −0.04 %).
 ClipperLib::Paths close_cracks(const ClipperLib::Paths& outline) {
-  return offset_of(offset_of(union_of(outline), kClosingRadiusMm), -kClosingRadiusMm);
+  ClipperLib::Paths closed =
+      offset_of(offset_of(union_of(outline), kClosingRadiusMm), -kClosingRadiusMm);
+  ClipperLib::CleanPolygons(closed, kSimplifyMm * kUnitsPerMm);
+  return closed;
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 namespace rolypoly::layer_model {
 
 inline constexpr double kClosingRadiusMm = 0.049;
+inline constexpr double kSimplifyMm = 0.0125;
 
 // One union of outlines per height in slice_z_mm (any order). Loops that do not close
 // (the mesh has a hole there) are left out.
