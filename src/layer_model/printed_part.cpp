@@ -49,10 +49,6 @@ ClipperLib::Paths rectangle(double x0, double y0, double x1, double y1) {
 
 }  // namespace
 
-std::string_view rules_name(ShellRules rules) {
-  return rules == ShellRules::kCuraEngine ? "cura-engine" : "prusa-slicer";
-}
-
 ShellRules rules_for_slicer(std::string_view slicer) {
   return slicer == "cura-engine" ? ShellRules::kCuraEngine : ShellRules::kPrusaSlicer;
 }
@@ -72,7 +68,8 @@ PrintedPart print_part(const mesh::TriangleMesh& part, const print_model::PrintP
   std::vector<ClipperLib::Paths> outlines = slice_mesh(part, slice_z, progress);
   std::vector<LayerShape> shapes(out.layers.size());
   for (std::size_t i = 0; i < shapes.size(); ++i)
-    shapes[i] = {out.layers[i].top_mm - out.layers[i].bottom_mm, std::move(outlines[i])};
+    shapes[i] = {out.layers[i].top_mm - out.layers[i].bottom_mm, std::move(outlines[i]), {}};
+  shapes = with_fill_areas(std::move(shapes), print, rules);
   report_progress(progress, "walls and skins", 0.0);
   const std::vector<ClipperLib::Paths> sparse = sparse_areas(shapes, print, rules);
   const std::vector<ClipperLib::Paths> doubled = doubled_bands(shapes, print, rules);

@@ -20,8 +20,6 @@ namespace rolypoly::layer_model {
 // or CuraEngine's (walls, skins from the layers above and below).
 enum class ShellRules { kPrusaSlicer, kCuraEngine };
 
-// "prusa-slicer" or "cura-engine", as design.json records it.
-std::string_view rules_name(ShellRules rules);
 // The rules of the slicer a density profile was measured with (its "slicer" field);
 // PrusaSlicer's for any other.
 ShellRules rules_for_slicer(std::string_view slicer);

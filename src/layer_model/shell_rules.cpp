@@ -23,14 +23,6 @@ double prusa_fill_inset_mm(const print_model::PrintProfile& print, double height
   return 0.5 * w + (print.perimeters - 1) * s + 0.5 * s - 0.25 * s;
 }
 
-std::vector<Paths> fill_areas(const std::vector<LayerShape>& layers,
-                              const print_model::PrintProfile& print, ShellRules rules) {
-  std::vector<Paths> fill(layers.size());
-  for (std::size_t i = 0; i < layers.size(); ++i)
-    fill[i] = offset_of(layers[i].outline, -fill_inset_mm(rules, print, layers[i].height_mm));
-  return fill;
-}
-
 // PrusaSlicer 2.5 with "ensure vertical shell thickness" on (its default, and the toy's
 // projects keep it):
 // - a layer's top (bottom) surface is where the layer above (below) has no material, less
@@ -48,12 +40,18 @@ struct ExternalSurface {
   Paths grown;  // what it makes solid in the layers it is projected to
 };
 
+// Where the neighbouring layer (none: the part's end) has no material under (over) this
+// one, less slivers under a tenth of a line wide.
+Paths exposed_surface(const Paths& outline, const Paths* neighbour,
+                      const print_model::PrintProfile& print) {
+  if (!neighbour) return outline;
+  const double sliver = 0.1 * print.line_width_mm;
+  return offset_of(offset_of(difference_of(outline, *neighbour), -sliver), sliver);
+}
+
 ExternalSurface external_surface(const Paths& outline, const Paths* neighbour, const Paths& fill,
                                  const print_model::PrintProfile& print, double height_mm) {
-  const double sliver = 0.1 * print.line_width_mm;
-  const Paths surface =
-      neighbour ? offset_of(offset_of(difference_of(outline, *neighbour), -sliver), sliver)
-                : outline;
+  const Paths surface = exposed_surface(outline, neighbour, print);
   ExternalSurface e;
   const Paths in_fill = intersection_of(surface, fill);
   if (!in_fill.empty())
@@ -66,15 +64,14 @@ ExternalSurface external_surface(const Paths& outline, const Paths* neighbour, c
 std::vector<Paths> prusa_sparse(const std::vector<LayerShape>& layers,
                                 const print_model::PrintProfile& print) {
   const std::size_t n = layers.size();
-  const std::vector<Paths> fill = fill_areas(layers, print, ShellRules::kPrusaSlicer);
   std::vector<Paths> top_grown(n), bottom_grown(n), internal(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double h = layers[i].height_mm;
     ExternalSurface top = external_surface(
-        layers[i].outline, i + 1 < n ? &layers[i + 1].outline : nullptr, fill[i], print, h);
+        layers[i].outline, i + 1 < n ? &layers[i + 1].outline : nullptr, layers[i].fill, print, h);
     ExternalSurface bottom = external_surface(
-        layers[i].outline, i > 0 ? &layers[i - 1].outline : nullptr, fill[i], print, h);
-    internal[i] = difference_of(fill[i], united(top.solid, bottom.solid));
+        layers[i].outline, i > 0 ? &layers[i - 1].outline : nullptr, layers[i].fill, print, h);
+    internal[i] = difference_of(layers[i].fill, united(top.solid, bottom.solid));
     top_grown[i] = std::move(top.grown);
     bottom_grown[i] = std::move(bottom.grown);
   }
@@ -82,13 +79,13 @@ std::vector<Paths> prusa_sparse(const std::vector<LayerShape>& layers,
   const int up = std::max(0, print.top_layers - 1), down = std::max(0, print.bottom_layers - 1);
   for (std::size_t i = 0; i < n; ++i) {
     if (internal[i].empty()) continue;
-    Paths holes = fill[i], shell;
+    Paths holes = layers[i].fill, shell;
     for (int k = 1; k <= up && i + k < n; ++k) {
-      holes = intersection_of(holes, fill[i + k]);
+      holes = intersection_of(holes, layers[i + k].fill);
       shell.insert(shell.end(), top_grown[i + k].begin(), top_grown[i + k].end());
     }
     for (int k = 1; k <= down && static_cast<int>(i) - k >= 0; ++k) {
-      holes = intersection_of(holes, fill[i - k]);
+      holes = intersection_of(holes, layers[i - k].fill);
       shell.insert(shell.end(), bottom_grown[i - k].begin(), bottom_grown[i - k].end());
     }
     shell =
@@ -111,11 +108,10 @@ std::vector<Paths> prusa_sparse(const std::vector<LayerShape>& layers,
 std::vector<Paths> cura_sparse(const std::vector<LayerShape>& layers,
                                const print_model::PrintProfile& print) {
   const std::size_t n = layers.size();
-  const std::vector<Paths> fill = fill_areas(layers, print, ShellRules::kCuraEngine);
   std::vector<Paths> sparse(n);
   for (std::size_t i = 0; i < n; ++i) {
     if (static_cast<int>(i) < print.bottom_layers || i + print.top_layers >= n) continue;
-    Paths area = fill[i];
+    Paths area = layers[i].fill;
     for (int k = 1; k <= print.top_layers && !area.empty(); ++k)
       area = intersection_of(area, layers[i + k].outline);
     for (int k = 1; k <= print.bottom_layers && !area.empty(); ++k)
@@ -126,6 +122,13 @@ std::vector<Paths> cura_sparse(const std::vector<LayerShape>& layers,
 }
 
 }  // namespace
+
+std::vector<LayerShape> with_fill_areas(std::vector<LayerShape> layers,
+                                        const print_model::PrintProfile& print, ShellRules rules) {
+  for (LayerShape& l : layers)
+    l.fill = offset_of(l.outline, -fill_inset_mm(rules, print, l.height_mm));
+  return layers;
+}
 
 double fill_inset_mm(ShellRules rules, const print_model::PrintProfile& print, double height_mm) {
   return rules == ShellRules::kCuraEngine ? print.perimeters * print.line_width_mm
@@ -146,8 +149,7 @@ std::vector<ClipperLib::Paths> doubled_bands(const std::vector<LayerShape>& laye
     const double inset = prusa_fill_inset_mm(print, layers[i].height_mm);
     const double width = 0.75 * s - 0.5 * w;
     if (width <= 0) continue;
-    bands[i] = difference_of(offset_of(layers[i].outline, -(inset - width)),
-                             offset_of(layers[i].outline, -inset));
+    bands[i] = difference_of(offset_of(layers[i].outline, -(inset - width)), layers[i].fill);
   }
   return bands;
 }
@@ -163,16 +165,13 @@ std::vector<ClipperLib::Paths> bridged_areas(const std::vector<LayerShape>& laye
                                              ShellRules rules) {
   std::vector<Paths> bridged(layers.size());
   if (rules == ShellRules::kCuraEngine) return bridged;
-  const std::vector<Paths> fill = fill_areas(layers, print, rules);
   const double anchor = 1.5 * print.nozzle_mm;  // half of three bridge lines
   for (std::size_t i = 1; i < layers.size(); ++i) {
-    Paths over_air = difference_of(layers[i].outline, layers[i - 1].outline);
-    over_air =
-        offset_of(offset_of(over_air, -0.1 * print.line_width_mm), 0.1 * print.line_width_mm);
+    const Paths over_air = exposed_surface(layers[i].outline, &layers[i - 1].outline, print);
     Paths over_infill;
     if (i >= 2 && !sparse[i - 1].empty() && !sparse[i - 2].empty()) {
       over_infill = intersection_of(
-          intersection_of(difference_of(fill[i], sparse[i]), sparse[i - 1]), sparse[i - 2]);
+          intersection_of(difference_of(layers[i].fill, sparse[i]), sparse[i - 1]), sparse[i - 2]);
       over_infill = offset_of(offset_of(over_infill, -anchor), anchor);
     }
     bridged[i] = united(over_air, over_infill);

@@ -13,7 +13,12 @@ namespace rolypoly::layer_model {
 struct LayerShape {
   double height_mm = 0.0;
   ClipperLib::Paths outline;
+  ClipperLib::Paths fill;  // inside the perimeters (fill_inset_mm), set by with_fill_areas
 };
+
+// The layers with their fill areas, by the slicer's rules: what every rule below starts from.
+std::vector<LayerShape> with_fill_areas(std::vector<LayerShape> layers,
+                                        const print_model::PrintProfile& print, ShellRules rules);
 
 // One sparse area per layer of `layers` (bottom first).
 std::vector<ClipperLib::Paths> sparse_areas(const std::vector<LayerShape>& layers,

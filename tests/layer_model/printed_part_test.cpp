@@ -63,7 +63,7 @@ TEST(PrintedPart, CurasBoxHasItsWallsOfWholeLineWidths) {
   const PrintedPart p = print_part(box, standard_print(), ShellRules::kCuraEngine);
   const double side = 20.0 - 2.0 * 2 * 0.45;
   EXPECT_NEAR(sparse_total(p).zeroth, 41 * 0.2 * side * side, 1e-3);
-  EXPECT_EQ(rules_name(p.rules), "cura-engine");
+  EXPECT_EQ(p.rules, ShellRules::kCuraEngine);
 }
 
 TEST(PrintedPart, OverlappingShellsPrintAsTheirUnion) {
