@@ -26,8 +26,16 @@ struct PrintDesign {
   bool margin_lowered = false;
 };
 
-// Errors: those of design_toy and of re-meshing the base.
+// Errors: those of design_toy and of re-meshing the base. U's model (design::model_upper) is
+// made once for every design it makes.
 Result<PrintDesign> design_for_print(const design::PreparedUpper& upper,
+                                     const design::DesignSettings& settings,
+                                     const PrintDesignOptions& options = {},
+                                     const ProgressFn& progress = {});
+// The same with U's model made already (designs of one U with other materials share it).
+// Precondition: design::models_upper_for(model, settings, upper).
+Result<PrintDesign> design_for_print(const design::PreparedUpper& upper,
+                                     const design::UpperModel& model,
                                      const design::DesignSettings& settings,
                                      const PrintDesignOptions& options = {},
                                      const ProgressFn& progress = {});

@@ -186,6 +186,9 @@ Result<analysis::PrintDesign> design_with_best_base(const DesignArgs& a,
     if (!m) return m.error();
     if (m->base_candidate) candidates.push_back(*m);
   }
+  // U is the same in every candidate: its model is made once.
+  Result<design::UpperModel> model = design::model_upper(upper, s, progress);
+  if (!model) return model.error();
   std::vector<design::MaterialTrial> trials;
   std::vector<std::optional<analysis::PrintDesign>> designs;
   for (const print_model::Material& m : candidates) {
@@ -193,7 +196,7 @@ Result<analysis::PrintDesign> design_with_best_base(const DesignArgs& a,
     candidate.base_material = m.id == s.material.id ? std::nullopt : std::optional(m);
     term.info(fmt::format("designing with L in {}", m.name));
     Result<analysis::PrintDesign> p =
-        analysis::design_for_print(upper, candidate, options, progress);
+        analysis::design_for_print(upper, *model, candidate, options, progress);
     design::MaterialTrial t;
     t.material = m;
     t.designed = p.ok();

@@ -1,6 +1,7 @@
 #include "design/design_toy.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <map>
 #include <string_view>
@@ -101,35 +102,6 @@ mesh::TriangleMesh cells_mesh(const mass::Grid& g, const std::vector<std::size_t
 
 namespace {
 
-// U's regions: the sparse-infill part of each grid cell that has any, in U's frame
-// (anchored at the interface), with U's solid as the slicer's layers print it and the shell
-// around them (docs/layer_model.md).
-struct UpperRegions {
-  mass::Moments solid;
-  mass::Grid grid;
-  std::vector<std::size_t> cells;     // grid index of each region
-  std::vector<mass::Moments> infill;  // sparse-infill volume moments of each region
-  mass::Moments infill_total;
-  mass::Moments shell() const { return solid - infill_total; }
-};
-
-UpperRegions upper_regions(const PreparedUpper& upper, const DesignSettings& s, const Sizes& sizes,
-                           const ProgressFn& progress) {
-  UpperRegions r;
-  const mesh::BoundingBox box = mesh::bounding_box(upper.mesh);
-  r.grid = mass::grid_covering(box.min, box.max, sizes.cell_mm, Vec3::Zero(), 0.0);
-  PrintedUpper printed = print_upper(upper.mesh, s, r.grid, sizes.lattice_mm, progress);
-  r.solid = printed.solid;
-  const std::vector<mass::Moments>& cell_infill = printed.sparse;
-  for (std::size_t c = 0; c < cell_infill.size(); ++c) {
-    if (cell_infill[c].zeroth <= 0) continue;
-    r.cells.push_back(c);
-    r.infill.push_back(cell_infill[c]);
-    r.infill_total += cell_infill[c];
-  }
-  return r;
-}
-
 // The layer, lattice and grid counts over U's bounding box, refused before any memory is
 // taken (the lattice only for the 3D-shell model).
 Status check_work(const PreparedUpper& upper, const DesignSettings& s, const Sizes& sizes) {
@@ -155,11 +127,12 @@ Status check_work(const PreparedUpper& upper, const DesignSettings& s, const Siz
 
 // What every pass of the design shares.
 struct DesignProblem {
-  DesignProblem(const PreparedUpper& u, const DesignSettings& s) : upper(u), settings(s) {}
+  DesignProblem(const PreparedUpper& u, const DesignSettings& s, const UpperModel& m)
+      : upper(u), settings(s), regions(m) {}
   const PreparedUpper& upper;
   const DesignSettings& settings;
   double rho_u = 0.0, rho_l = 0.0;  // each part's own density, g/mm³ (U; L and the peg on it)
-  UpperRegions regions;
+  const UpperModel& regions;
   mass::Moments movable_mass_u;  // fixed-density mass that moves with U: shell, peg in socket
   double phi_min = 0.0, phi_max = 1.0;
   double pocket_wall_mm = 0.0;
@@ -419,19 +392,61 @@ Status finish_design(const DesignProblem& p, const Alternation& a, Design& d) {
 
 }  // namespace
 
-Result<Design> design_toy(const PreparedUpper& upper, const DesignSettings& s,
-                          const ProgressFn& progress) {
+Result<UpperModel> model_upper(const PreparedUpper& upper, const DesignSettings& s,
+                               const ProgressFn& progress) {
   const Sizes sizes = choose_sizes(s, upper.height_mm);
   if (Status bounded = check_work(upper, s, sizes); !bounded) return bounded.error();
   report_progress(progress, "mass properties", 0.0);
-  DesignProblem p(upper, s);
+  UpperModel r;
+  const mesh::BoundingBox box = mesh::bounding_box(upper.mesh);
+  r.grid = mass::grid_covering(box.min, box.max, sizes.cell_mm, Vec3::Zero(), 0.0);
+  r.lattice_mm = sizes.lattice_mm;
+  PrintedUpper printed = print_upper(upper.mesh, s, r.grid, sizes.lattice_mm, progress);
+  r.solid = printed.solid;
+  const std::vector<mass::Moments>& cell_infill = printed.sparse;
+  for (std::size_t c = 0; c < cell_infill.size(); ++c) {
+    if (cell_infill[c].zeroth <= 0) continue;
+    r.cells.push_back(c);
+    r.infill.push_back(cell_infill[c]);
+    r.infill_total += cell_infill[c];
+  }
+  r.made_for = s;
+  r.upper_triangles = upper.mesh.triangles.size();
+  return r;
+}
+
+bool models_upper_for(const UpperModel& m, const DesignSettings& s, const PreparedUpper& upper) {
+  const DesignSettings& f = m.made_for;
+  const print_model::PrintProfile &a = f.print, &b = s.print;
+  const Sizes sizes = choose_sizes(s, upper.height_mm);
+  return shell_model(f) == shell_model(s) && f.density.slicer == s.density.slicer &&
+         a.nozzle_mm == b.nozzle_mm && a.line_width_mm == b.line_width_mm &&
+         a.layer_height_mm == b.layer_height_mm &&
+         a.first_layer_height() == b.first_layer_height() && a.perimeters == b.perimeters &&
+         a.top_layers == b.top_layers && a.bottom_layers == b.bottom_layers &&
+         f.cell_mm == s.cell_mm && f.lattice_mm == s.lattice_mm && f.max_layers == s.max_layers &&
+         f.max_lattice_points == s.max_lattice_points && f.max_grid_cells == s.max_grid_cells &&
+         sizes.lattice_mm == m.lattice_mm && sizes.cell_mm == m.grid.cell_mm &&
+         upper.mesh.triangles.size() == m.upper_triangles;
+}
+
+Result<Design> design_toy(const PreparedUpper& upper, const DesignSettings& s,
+                          const ProgressFn& progress) {
+  Result<UpperModel> model = model_upper(upper, s, progress);
+  if (!model) return model.error();
+  return design_toy(upper, s, *model, progress);
+}
+
+Result<Design> design_toy(const PreparedUpper& upper, const DesignSettings& s,
+                          const UpperModel& model, const ProgressFn& progress) {
+  assert(models_upper_for(model, s, upper) && "U's model was made for other settings");
+  DesignProblem p(upper, s, model);
   p.rho_u = s.upper_density_g_cm3() / 1000.0;
   p.rho_l = s.base_density_g_cm3() / 1000.0;
-  p.regions = upper_regions(upper, s, sizes, progress);
+  // U's mesh joins the design once it is made: the passes below copy `start`.
   Design start;
-  start.upper = upper;
   start.notes = upper.notes;
-  start.lattice_mm = sizes.lattice_mm;
+  start.lattice_mm = model.lattice_mm;
   start.shell_rules = shell_model(s);
   start.upper_density_g_cm3 = s.upper_density_g_cm3();
   start.base_density_g_cm3 = s.base_density_g_cm3();
@@ -480,6 +495,7 @@ Result<Design> design_toy(const PreparedUpper& upper, const DesignSettings& s,
     limits.margin -= excess + 1e-7;
   }
   report_progress(progress, "optimising", 1.0);
+  d.upper = upper;
   return d;
 }
 

@@ -82,13 +82,46 @@ struct Design {
   std::vector<std::string> notes;
 };
 
+// U's regions as the slicer will print them (upper_print_model.h), in U's frame (interface
+// z = 0): the region grid, what the slicer lays where U is all solid, and the sparse-infill
+// volume of each grid cell that has any. The first and largest part of design_toy's work; it
+// depends on U, the print profile, the density profile's slicer and the cell and lattice sizes
+// only, so designs of one U that differ in anything else (the margin limit, the weights, the
+// materials) share it (design_for_print, --base-material auto).
+struct UpperModel {
+  mass::Grid grid;
+  double lattice_mm = 0.0;
+  mass::Moments solid;
+  std::vector<std::size_t> cells;     // grid index of each region
+  std::vector<mass::Moments> infill;  // sparse-infill volume moments of each region
+  mass::Moments infill_total;
+  mass::Moments shell() const { return solid - infill_total; }
+  // What it was made from (models_upper_for).
+  DesignSettings made_for;
+  std::size_t upper_triangles = 0;
+};
+
 // Preconditions: upper.mesh is a closed solid; settings profiles are valid.
 // Fails with kLimit, before any work, when the layers or the grid would exceed the settings'
-// bounds (a model in the wrong units); with kInfeasible when no base meets the constraints, or L
+// bounds (a model in the wrong units).
+Result<UpperModel> model_upper(const PreparedUpper& upper, const DesignSettings& settings,
+                               const ProgressFn& progress = {});
+
+// Whether `model` is what model_upper gives for `settings` (the same print profile, density
+// profile's slicer, cell and lattice sizes and work bounds) and U (the same size and count of
+// triangles: a check, not a proof, that U is the one it was made from).
+bool models_upper_for(const UpperModel& model, const DesignSettings& settings,
+                      const PreparedUpper& upper);
+
+// Preconditions: upper.mesh is a closed solid; settings profiles are valid.
+// Fails as model_upper does; with kInfeasible when no base meets the constraints, or L
 // cannot hold the weight (message says what to change). With a weight, both phases and the check
 // count it and the plastic its cavity removes; base_toy has the cavity.
 Result<Design> design_toy(const PreparedUpper& upper, const DesignSettings& settings,
                           const ProgressFn& progress = {});
+// The same with U's model made already. Precondition: models_upper_for(model, settings, upper).
+Result<Design> design_toy(const PreparedUpper& upper, const DesignSettings& settings,
+                          const UpperModel& model, const ProgressFn& progress = {});
 
 // The note on U's shift on the base, "" for none. design_toy adds it; whatever moves U
 // again (the slicer fit) calls update_shift_note, so the notes always give d.shift_mm.

@@ -72,5 +72,31 @@ TEST(DesignToy, HalvingTheCellSizeMovesTheCentreOfMassLessThanFiveHundredthsOfAM
   EXPECT_LT((ca - cb).norm(), 0.05) << "coarse " << ca.transpose() << " fine " << cb.transpose();
 }
 
+TEST(DesignToy, DesignsSharingUsModelAreTheDesignsMadeWithout) {
+  const mesh::TriangleMesh tower = test::box_mesh(Vec3(-10, -10, 0), Vec3(10, 10, 40));
+  const mesh::TriangleMesh arm = test::box_mesh(Vec3(10, -5, 25), Vec3(20, 5, 32));
+  Result<PreparedUpper> upper = prepare_upper(test::merged(tower, arm), {});
+  ASSERT_TRUE(upper) << upper.error().describe();
+  const DesignSettings s = test::pla_settings();
+  Result<UpperModel> model = model_upper(*upper, s);
+  ASSERT_TRUE(model) << model.error().describe();
+  // Another margin limit shares the model; another layer height does not.
+  DesignSettings tighter = s;
+  tighter.margin = 0.8;
+  EXPECT_TRUE(models_upper_for(*model, tighter, *upper));
+  DesignSettings finer = s;
+  finer.print.layer_height_mm = 0.1;
+  EXPECT_FALSE(models_upper_for(*model, finer, *upper));
+  for (const DesignSettings& settings : {s, tighter}) {
+    Result<Design> shared = design_toy(*upper, settings, *model);
+    Result<Design> alone = design_toy(*upper, settings);
+    ASSERT_TRUE(shared && alone);
+    EXPECT_EQ(shared->check.whole.mass_g, alone->check.whole.mass_g);
+    EXPECT_EQ(shared->check.whole.center_of_mass_mm, alone->check.whole.center_of_mass_mm);
+    EXPECT_EQ(shared->cell_fraction, alone->cell_fraction);
+    EXPECT_EQ(shared->upper.mesh.triangles.size(), upper->mesh.triangles.size());
+  }
+}
+
 }  // namespace
 }  // namespace rolypoly::design
