@@ -120,6 +120,38 @@ struct Parser {
     return true;
   }
 
+  // The common line, most of a sliced file: G<n> and then " <LETTER><number>" to its end,
+  // nothing else (no comment, checksum, quote, parenthesis, lower case, tab, '\r' or second
+  // space). Parsed exactly as parse() would; false for any other line, with `out` unchanged but
+  // for entries of `values`, which parse() then rewrites where it finds numbers.
+  bool fast_command() {
+    const char* const b = s.data();
+    const std::size_t n = s.size();
+    if (n < 2 || b[0] != 'G') return false;
+    std::size_t k = 1;
+    unsigned command = 0, d = 0;
+    for (; k < n && k < 7 && (d = digit_value(b[k])) <= 9; ++k) command = command * 10 + d;
+    if (k == 1 || command > 100000 || (k < n && b[k] != ' ')) return false;
+    std::uint32_t present = 0;
+    while (k < n) {
+      // b[k] is the space before a parameter.
+      if (k + 1 >= n || !is_upper(b[k + 1])) return false;
+      const unsigned bit = static_cast<unsigned>(b[k + 1] - 'A');
+      i = k + 2;
+      double v = 0.0;
+      if (!number(v)) return false;
+      k = i;
+      if (k < n && b[k] != ' ') return false;
+      present |= 1u << bit;
+      out.values[bit] = v;
+    }
+    out.kind = LineKind::kCommand;
+    out.letter = 'G';
+    out.number = static_cast<int>(command);
+    out.present = out.numeric = present;
+    return true;
+  }
+
   bool unsigned_integer(std::int64_t& value) {
     const std::size_t start = i;
     value = 0;
@@ -316,7 +348,7 @@ struct Parser {
 GcodeLine parse_gcode_line(std::string_view text) {
   GcodeLine out;
   Parser p{text, out};
-  p.parse();
+  if (!p.fast_command()) p.i = 0, p.parse();
   return out;
 }
 
@@ -336,7 +368,7 @@ void parse_gcode_line(std::string_view text, GcodeLine& out) {
   out.present = 0;
   out.numeric = 0;
   Parser p{text, out};
-  p.parse();
+  if (!p.fast_command()) p.i = 0, p.parse();
 }
 
 }  // namespace rolypoly::gcode

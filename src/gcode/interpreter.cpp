@@ -415,14 +415,20 @@ void Interpreter::segment(const Vec3& from, const Vec3& to, double de, bool xy_t
 }
 
 char Interpreter::target_of(const GcodeLine& g, double scale, Vec3& target) const {
-  target = position_;
-  for (int a = 0; a < 3; ++a) {
-    const char l = static_cast<char>('X' + a);
-    if (!g.has_value(l)) continue;  // as Marlin, a letter without a value does not move
+  // One axis in a register; false when out of range.
+  auto axis = [&](char l, double from, double offset, double& to) {
+    if (!g.has_value(l)) return true;  // as Marlin, a letter without a value does not move
     const double v = g.values[static_cast<std::size_t>(l - 'A')] * scale;
-    target[a] = axes_relative_ ? position_[a] + v : v + offset_[a];
-    if (!finite_coordinate(target[a])) return l;
-  }
+    to = axes_relative_ ? from + v : v + offset;
+    return finite_coordinate(to);
+  };
+  double x = position_.x(), y = position_.y(), z = position_.z();
+  if (!axis('X', position_.x(), offset_.x(), x)) return 'X';
+  if (!axis('Y', position_.y(), offset_.y(), y)) return 'Y';
+  if (!axis('Z', position_.z(), offset_.z(), z)) return 'Z';
+  // Stored whole, not a coordinate at a time through memory: the sinks read x and y in one
+  // load, which two separate stores could not forward (a stall of about a dozen cycles a move).
+  target = Vec3(x, y, z);
   return 0;
 }
 

@@ -1,5 +1,7 @@
 #include "gcode/line_reader.h"
 
+#include "gcode/line_blocks.h"
+
 #include <fcntl.h>
 #include <fmt/core.h>
 #include <sys/stat.h>
@@ -69,13 +71,17 @@ std::string_view strip_cr(const char* begin, const char* end) {
   return {begin, static_cast<std::size_t>(end - begin)};
 }
 
+// With `blocks`, every refill starts a new block of theirs (the partial line copied over)
+// instead of moving the partial line to the start of the one buffer.
 Status run(Source& source, std::uint64_t total_bytes, const std::string& name,
            const LineLimits& limits, const LineFn& on_line, const ProgressFn& progress,
-           std::size_t* truncated_lines) {
+           std::size_t* truncated_lines, detail::BlockSink* blocks = nullptr) {
   const std::size_t max_line = std::max<std::size_t>(limits.max_line_bytes, 16);
   const std::size_t chunk = std::max<std::size_t>(limits.chunk_bytes, 16);
-  std::vector<char> buffer(max_line + chunk);
-  char* const base = buffer.data();
+  const std::size_t size = max_line + chunk;
+  std::vector<char> buffer(blocks ? 0 : size);
+  char* base = blocks ? blocks->next_block(nullptr, size) : buffer.data();
+  if (base == nullptr) return make_error(ErrorCode::kCancelled, "stopped");
   std::size_t begin = 0, end = 0;
   std::uint64_t consumed = 0;
   std::uint64_t next_report = 0;
@@ -127,12 +133,23 @@ Status run(Source& source, std::uint64_t total_bytes, const std::string& name,
       break;
     }
     // Keep the partial line, read the next chunk after it.
-    if (begin > 0) {
+    if (blocks) {
+      // A new block only once this one has lines in it (and not for a cut comment's rest).
+      if (begin > 0) {
+        char* next = blocks->next_block(base, size);
+        if (next == nullptr) return make_error(ErrorCode::kCancelled, "stopped");
+        if (end > begin) std::memcpy(next, base + begin, end - begin);
+        base = next;
+        end -= begin;
+        begin = 0;
+      }
+    } else if (begin > 0) {
       std::memmove(base, base + begin, end - begin);
       end -= begin;
       begin = 0;
     }
-    const long got = source.read(base + end, buffer.size() - end);
+    // In blocks, a chunk at a time: a block's lines are then about a chunk's worth.
+    const long got = source.read(base + end, blocks ? std::min(chunk, size - end) : size - end);
     if (got < 0) {
       return make_error(ErrorCode::kIo, fmt::format("cannot read: {}", std::strerror(errno)), name);
     }
@@ -152,15 +169,15 @@ Status run(Source& source, std::uint64_t total_bytes, const std::string& name,
       next_report = consumed + (std::uint64_t{8} << 20);
     }
   }
+  if (blocks) blocks->next_block(base, 0);
   if (truncated_lines) *truncated_lines = truncated;
   if (progress) report_progress(progress, "reading G-code", 1.0);
   return ok_status();
 }
 
-}  // namespace
-
-Status read_lines(const std::filesystem::path& path, const LineLimits& limits,
-                  const LineFn& on_line, const ProgressFn& progress, std::size_t* truncated_lines) {
+// Opens the file with its checks; then `read(source, size)`.
+template <class Read>
+Status with_file(const std::filesystem::path& path, const LineLimits& limits, Read read) {
   const std::string name = path.string();
   const int fd = ::open(name.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) {
@@ -182,7 +199,24 @@ Status read_lines(const std::filesystem::path& path, const LineLimits& limits,
 #ifdef POSIX_FADV_SEQUENTIAL
   ::posix_fadvise(fd, 0, 0, POSIX_FADV_SEQUENTIAL);
 #endif
-  return run(source, size, name, limits, on_line, progress, truncated_lines);
+  return read(source, size, name);
+}
+
+}  // namespace
+
+Status read_lines(const std::filesystem::path& path, const LineLimits& limits,
+                  const LineFn& on_line, const ProgressFn& progress, std::size_t* truncated_lines) {
+  return with_file(path, limits, [&](Source& source, std::uint64_t size, const std::string& name) {
+    return run(source, size, name, limits, on_line, progress, truncated_lines);
+  });
+}
+
+Status detail::read_lines_in_blocks(const std::filesystem::path& path, const LineLimits& limits,
+                                    const LineFn& on_line, BlockSink& sink,
+                                    const ProgressFn& progress, std::size_t* truncated_lines) {
+  return with_file(path, limits, [&](Source& source, std::uint64_t size, const std::string& name) {
+    return run(source, size, name, limits, on_line, progress, truncated_lines, &sink);
+  });
 }
 
 Status split_lines(std::string_view text, const LineLimits& limits, const LineFn& on_line,

@@ -18,18 +18,21 @@ namespace {
 // blocks, folded into Kahan-compensated totals (docs/style.md, "Numerics").
 class RawSums {
  public:
-  void add(double e, const Vec3& m, const Vec3& d) {
+  // Midpoint m and span d by coordinates: a deposit's points come from stores of single
+  // coordinates, which a load of two at once could not take from the store buffer (a stall of
+  // about a dozen cycles a deposit).
+  void add(double e, double mx, double my, double mz, double dx, double dy, double dz) {
     block_[0] += e;
-    block_[1] += e * m.x();
-    block_[2] += e * m.y();
-    block_[3] += e * m.z();
+    block_[1] += e * mx;
+    block_[2] += e * my;
+    block_[3] += e * mz;
     const double k = e / 12.0;
-    block_[4] += e * m.x() * m.x() + k * d.x() * d.x();
-    block_[5] += e * m.y() * m.y() + k * d.y() * d.y();
-    block_[6] += e * m.z() * m.z() + k * d.z() * d.z();
-    block_[7] += e * m.x() * m.y() + k * d.x() * d.y();
-    block_[8] += e * m.x() * m.z() + k * d.x() * d.z();
-    block_[9] += e * m.y() * m.z() + k * d.y() * d.z();
+    block_[4] += e * mx * mx + k * dx * dx;
+    block_[5] += e * my * my + k * dy * dy;
+    block_[6] += e * mz * mz + k * dz * dz;
+    block_[7] += e * mx * my + k * dx * dy;
+    block_[8] += e * mx * mz + k * dx * dz;
+    block_[9] += e * my * mz + k * dy * dz;
     if (++count_ == 512) fold();
   }
 
@@ -71,16 +74,21 @@ struct Accumulator {
   std::size_t moves = 0;
 
   void add(const Vec3& a, const Vec3& b, double e, bool vol, const Vec3& origin) {
-    const Vec3 d = b - a;
-    const Vec3 m = 0.5 * (a + b) - origin;
+    add(a.x(), a.y(), a.z(), b.x(), b.y(), b.z(), e, vol, origin);
+  }
+  void add(double ax, double ay, double az, double bx, double by, double bz, double e, bool vol,
+           const Vec3& origin) {
+    const double dx = bx - ax, dy = by - ay, dz = bz - az;
+    const double mx = 0.5 * (ax + bx) - origin.x(), my = 0.5 * (ay + by) - origin.y(),
+                 mz = 0.5 * (az + bz) - origin.z();
     if (vol) {
-      volumetric.add(e, m, d);
+      volumetric.add(e, mx, my, mz, dx, dy, dz);
       e_volumetric += e;
     } else {
-      linear.add(e, m, d);
+      linear.add(e, mx, my, mz, dx, dy, dz);
       e_linear += e;
     }
-    path_mm += d.norm();
+    path_mm += std::sqrt(dx * dx + dy * dy + dz * dz);  // as Eigen's norm(): (x² + y²) + z²
     ++moves;
   }
 };
@@ -117,27 +125,34 @@ class Measurer final : public ExtrusionSink {
 
   void deposit(const Vec3& nozzle_from, const Vec3& nozzle_to, double e, bool vol) override {
     if (interpreter_->labels_version() != version_ || current_ == nullptr) relabel();
-    Vec3 from = nozzle_from, to = nozzle_to;
+    // By coordinates (RawSums::add says why).
+    const double ax = nozzle_from.x(), ay = nozzle_from.y(), bx = nozzle_to.x(), by = nozzle_to.y();
+    double az = nozzle_from.z(), bz = nozzle_to.z();
     if (options_.bead_below_nozzle) {
-      const double shift = 0.5 * layer_height(from.z());
-      from.z() -= shift;
-      to.z() -= shift;
+      const double shift = 0.5 * layer_height(az);
+      az -= shift;
+      bz -= shift;
     }
     if (current_ == nullptr) return;  // label limit reached: error_ is set
     if (!has_origin_) {
-      origin_ = from;
+      origin_ = Vec3(ax, ay, az);
       has_origin_ = true;
-      min_ = max_ = from;
+      min_ = max_ = origin_;
     }
     any_linear_ = any_linear_ || !vol;
     any_volumetric_ = any_volumetric_ || vol;
-    current_->add(from, to, e, vol, origin_);
+    current_->add(ax, ay, az, bx, by, bz, e, vol, origin_);
     if (is_model(class_)) {
-      if (!has_bounds_) min_ = max_ = from, has_bounds_ = true;
-      min_ = min_.cwiseMin(from).cwiseMin(to);
-      max_ = max_.cwiseMax(from).cwiseMax(to);
+      if (!has_bounds_) min_ = max_ = Vec3(ax, ay, az), has_bounds_ = true;
+      // cwiseMin(from).cwiseMin(to): std::min(m, v) keeps m unless v < m.
+      min_.x() = std::min(std::min(min_.x(), ax), bx);
+      min_.y() = std::min(std::min(min_.y(), ay), by);
+      min_.z() = std::min(std::min(min_.z(), az), bz);
+      max_.x() = std::max(std::max(max_.x(), ax), bx);
+      max_.y() = std::max(std::max(max_.y(), ay), by);
+      max_.z() = std::max(std::max(max_.z(), az), bz);
     }
-    if (options_.region_of) split_into_regions(from, to, e, vol);
+    if (options_.region_of) split_into_regions(Vec3(ax, ay, az), Vec3(bx, by, bz), e, vol);
   }
 
   const Error* error() const { return error_ ? &*error_ : nullptr; }

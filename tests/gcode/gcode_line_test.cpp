@@ -213,5 +213,50 @@ TEST(ParseGcodeLine, HandlesVeryLongLines) {
   EXPECT_EQ(parse_gcode_line(digits).kind, LineKind::kError);
 }
 
+// parse_gcode_line reads "G<n> X.. Y.. E.." lines (most of a file) by a shorter way; a second
+// space after the command word sends the same line the general way: both must agree.
+TEST(ParseGcodeLine, TheCommonMoveReadsAsTheGeneralWay) {
+  std::mt19937 rng(11);
+  const std::string letters = "XYZEFIJRSPN";
+  auto same = [](const GcodeLine& a, const GcodeLine& b) {
+    if (a.kind != b.kind || a.letter != b.letter || a.number != b.number ||
+        a.subcode != b.subcode || a.present != b.present || a.numeric != b.numeric ||
+        !a.comment.empty() || !b.comment.empty() || a.line_number || b.line_number || a.checksum ||
+        b.checksum)
+      return false;
+    for (unsigned k = 0; k < 26; ++k)
+      if (((a.numeric >> k) & 1u) && a.values[k] != b.values[k]) return false;
+    return true;
+  };
+  for (int round = 0; round < 20000; ++round) {
+    std::string tail;
+    const int words = static_cast<int>(rng() % 6);
+    for (int w = 0; w < words; ++w) {
+      tail += ' ';
+      tail += letters[rng() % letters.size()];
+      if (rng() % 4 == 0) tail += '-';
+      const int digits = static_cast<int>(rng() % 9);
+      for (int d = 0; d < digits; ++d) tail += static_cast<char>('0' + rng() % 10);
+      if (rng() % 2) {
+        tail += '.';
+        const int fraction = static_cast<int>(rng() % (rng() % 8 == 0 ? 14 : 6));
+        for (int d = 0; d < fraction; ++d) tail += static_cast<char>('0' + rng() % 10);
+      }
+    }
+    std::string word = "G";
+    word += std::to_string(rng() % 4 == 0 ? rng() % 200000 : rng() % 4);
+    const std::string line = word + tail;
+    GcodeLine fast, general;
+    parse_gcode_line(line, fast);
+    parse_gcode_line(word + " " + tail, general);
+    if (general.kind == LineKind::kError) {
+      EXPECT_EQ(fast.kind, LineKind::kError) << line;
+      continue;
+    }
+    EXPECT_TRUE(same(fast, general)) << line;
+    EXPECT_TRUE(same(parse_gcode_line(line), general)) << line;
+  }
+}
+
 }  // namespace
 }  // namespace rolypoly::gcode
