@@ -1,10 +1,12 @@
 #include "gcode/toolpath.h"
 
 #include <fmt/core.h>
+#include <sys/mman.h>
 
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdint>
 #include <optional>
 #include <unordered_map>
 
@@ -96,6 +98,20 @@ class Recorder final : public ExtrusionSink {
   std::optional<Error> error_;
 };
 
+// Tens of megabytes of moves written once: in 2 MB pages where the kernel has them (transparent
+// huge pages on request), one page fault for 512 of 4 KB each (a fault costs microseconds in a
+// virtual machine: 8,000 of them for the 34 MB toolpath of the benchmark's toy).
+void in_huge_pages(void* data, std::size_t bytes) {
+#ifdef MADV_HUGEPAGE
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  const auto begin = (reinterpret_cast<std::uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
+  const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHuge - 1);
+  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+  (void)data, (void)bytes;
+#endif
+}
+
 // G-code has about one extruder move per 30 bytes (28.6 in the benchmark's PrusaSlicer toy,
 // which overflowed a room for one per 30): room for one per 20 from the start saves the copy
 // of a growing array and costs only address space (pages never written are never allocated).
@@ -106,6 +122,7 @@ Result<Toolpath> record(const ToolpathOptions& options, std::string_view name,
                         std::uint64_t size_bytes, Read read) {
   Toolpath out;
   out.moves.reserve(std::min<std::uint64_t>(size_bytes / kBytesPerMove + 1024, options.max_moves));
+  in_huge_pages(out.moves.data(), out.moves.capacity() * sizeof(ToolMove));
   Recorder recorder(out, options);
   InterpreterOptions io;
   io.arc_tolerance_mm = options.arc_tolerance_mm > 0 ? options.arc_tolerance_mm : 0.001;

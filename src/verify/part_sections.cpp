@@ -143,14 +143,28 @@ Section::Section(std::vector<Segment2> segments, double margin_mm)
         xs.push_back(s.a.x() + (y - s.a.y()) / (s.b.y() - s.a.y()) * (s.b.x() - s.a.x()));
     }
     std::sort(xs.begin(), xs.end());
-    std::size_t k = 0;
-    for (int i = 0; i < nx_; ++i) {
-      const double x = origin_.x() + (i + 0.5) * cell_;
-      while (k < xs.size() && xs[k] < x) ++k;
-      std::uint8_t& st = state_[cell(i, j)];
-      if (st != kNear) st = (k % 2 == 1) ? kInside : kOutside;
+    // A cell is inside when an odd number of crossings lie left of its centre: between the
+    // first cells right of crossings 2m and 2m + 1 (the rest stay kOutside, or kNear).
+    std::uint8_t* const row = state_.data() + cell(0, j);
+    for (std::size_t k = 0; k + 1 < xs.size(); k += 2) {
+      const int from = first_cell_right_of(xs[k]), to = first_cell_right_of(xs[k + 1]);
+      for (int i = from; i < to; ++i)
+        if (row[i] != kNear) row[i] = kInside;
     }
+    if (xs.size() % 2 == 1)
+      for (int i = first_cell_right_of(xs.back()); i < nx_; ++i)
+        if (row[i] != kNear) row[i] = kInside;
   }
+}
+
+int Section::first_cell_right_of(double x) const {
+  // The centre of cell i, computed as everywhere: origin + (i + ½) cell.
+  auto centre = [&](int i) { return origin_.x() + (i + 0.5) * cell_; };
+  const double guess = std::ceil((x - origin_.x()) / cell_ - 0.5);
+  int i = guess <= 0 ? 0 : guess >= nx_ ? nx_ : static_cast<int>(guess);
+  while (i > 0 && centre(i - 1) > x) --i;
+  while (i < nx_ && !(centre(i) > x)) ++i;
+  return i;
 }
 
 int Section::cell_x(double x) const {

@@ -26,7 +26,9 @@ class MeshSlicer {
   double max_z() const { return max_z_; }
 
  private:
-  static constexpr double kBucketMm = 1.0;
+  // A cut looks at the triangles of one bucket: thinner than a layer or two, so that most of
+  // them cross it (the same triangles cross whatever the bucket, in the same order).
+  static constexpr double kBucketMm = 0.25;
   const mesh::TriangleMesh* mesh_;
   double min_z_ = 0.0, max_z_ = 0.0;
   std::vector<std::vector<std::uint32_t>> buckets_;
@@ -62,6 +64,8 @@ class Section {
  private:
   enum : std::uint8_t { kOutside = 0, kInside = 1, kNear = 2 };
   int cell_x(double x) const;
+  // The first cell of a row whose centre lies right of x (nx_ when none).
+  int first_cell_right_of(double x) const;
   int cell_y(double y) const;
   std::size_t cell(int i, int j) const {
     return static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) +

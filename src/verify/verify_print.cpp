@@ -80,6 +80,31 @@ std::string fit_text(const char* name, const PartFit& f) {
       labels.empty() ? "" : ", labelled " + labels);
 }
 
+// upper_grid_cell(design, identity, p) for toy-frame points of U, once a 0.5 mm piece: the three
+// divisions by the cell size are multiplications by its reciprocal, except where the quotient
+// lies within 1e-9 of a cell boundary (the two differ by a few units in the last place, 1e-13
+// for a grid of 1,000 cells): there the division decides, so the cell is always the same.
+class UpperCells {
+ public:
+  explicit UpperCells(const mass::Grid& grid) : grid_(grid), inverse_(1.0 / grid.cell_mm) {}
+  int operator()(const Vec3& toy) const {
+    const double i = index(toy.x(), grid_.origin.x()), j = index(toy.y(), grid_.origin.y()),
+                 k = index(toy.z(), grid_.origin.z());
+    if (!(i >= 0 && j >= 0 && k >= 0 && i < grid_.nx && j < grid_.ny && k < grid_.nz)) return -1;
+    return static_cast<int>(i + grid_.nx * (j + grid_.ny * k));
+  }
+
+ private:
+  double index(double p, double origin) const {
+    const double d = p - origin;
+    const double q = d * inverse_, f = std::floor(q);
+    if (q - f < 1e-9 || q - f > 1.0 - 1e-9) return std::floor(d / grid_.cell_mm);
+    return f;
+  }
+  const mass::Grid& grid_;
+  double inverse_;
+};
+
 }  // namespace
 
 Result<VerifyReport> verify_print(const std::filesystem::path& gcode_path, const Design& design,
@@ -171,13 +196,13 @@ Result<VerifyReport> verify_print(const std::filesystem::path& gcode_path, const
   for (int l = 0; l < n; ++l)
     for (int c : rec.regions[static_cast<std::size_t>(l)].cells)
       level_of_cell[static_cast<std::size_t>(c)] = l;
-  const RigidTransform identity;
+  const UpperCells upper_cell(rec.grid);
   std::vector<PlacedPart> placed(2);
   placed[0].mesh = design.upper_mesh.get();
   placed[0].toy_to_plate = fits.first.toy_to_plate;
   placed[0].regions = n + 1;
   placed[0].region_of = [&](const Vec3& toy) {
-    const int c = upper_grid_cell(rec, identity, toy);
+    const int c = upper_cell(toy);
     const int l = c < 0 ? -1 : level_of_cell[static_cast<std::size_t>(c)];
     return l < 0 ? n : l;
   };
