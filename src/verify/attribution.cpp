@@ -98,7 +98,7 @@ class PartLookup {
     auto it = cache_.find(layer);
     if (it != cache_.end()) return *it->second;
     if (cache_.size() >= 16) cache_.clear();
-    auto s = std::make_unique<Section>(slicer_.cut(toy_z), 0.3);
+    auto s = std::make_unique<Section>(slicer_.cut(toy_z), 0.3, /*with_nearest=*/false);
     return *cache_.emplace(layer, std::move(s)).first->second;
   }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <cmath>
 
 namespace rolypoly::verify {
@@ -75,8 +76,8 @@ std::vector<Segment2> MeshSlicer::cut(double z) const {
   return out;
 }
 
-Section::Section(std::vector<Segment2> segments, double margin_mm)
-    : segments_(std::move(segments)), margin_(margin_mm) {
+Section::Section(std::vector<Segment2> segments, double margin_mm, bool with_nearest)
+    : segments_(std::move(segments)), margin_(margin_mm), with_nearest_(with_nearest) {
   if (segments_.empty()) return;
   Vec2 lo(1e300, 1e300), hi(-1e300, -1e300);
   for (const Segment2& s : segments_) {
@@ -97,16 +98,19 @@ Section::Section(std::vector<Segment2> segments, double margin_mm)
   const std::size_t cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
   state_.assign(cells, kOutside);
   // Cells crossed by each segment's box; cells near it (the box grown by the margin).
-  cell_start_.assign(cells + 1, 0);
+  // The segments of each cell only for nearest(): the largest part of the work, per cell.
+  if (with_nearest_) cell_start_.assign(cells + 1, 0);
   row_start_.assign(static_cast<std::size_t>(ny_) + 1, 0);
   for (int pass = 0; pass < 2; ++pass) {
     std::vector<std::uint32_t> cell_fill, row_fill;
     if (pass == 1) {
-      for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+      if (with_nearest_) {
+        for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+        cell_items_.resize(cell_start_[cells]);
+        cell_fill.assign(cell_start_.begin(), cell_start_.end() - 1);
+      }
       for (int j = 0; j < ny_; ++j) row_start_[j + 1] += row_start_[j];
-      cell_items_.resize(cell_start_[cells]);
       row_items_.resize(row_start_[static_cast<std::size_t>(ny_)]);
-      cell_fill.assign(cell_start_.begin(), cell_start_.end() - 1);
       row_fill.assign(row_start_.begin(), row_start_.end() - 1);
     }
     for (std::uint32_t k = 0; k < segments_.size(); ++k) {
@@ -118,6 +122,7 @@ Section::Section(std::vector<Segment2> segments, double margin_mm)
         } else {
           row_items_[row_fill[static_cast<std::size_t>(j)]++] = k;
         }
+        if (!with_nearest_) continue;
         for (int i = cell_x(a.x()); i <= cell_x(b.x()); ++i) {
           if (pass == 0)
             ++cell_start_[cell(i, j) + 1];
@@ -175,6 +180,7 @@ int Section::cell_y(double y) const {
 }
 
 std::optional<NearestPoint> Section::nearest(const Vec2& p, double radius_mm) const {
+  assert(with_nearest_ && "nearest() on a Section built without the segments of its cells");
   if (segments_.empty()) return std::nullopt;
   const int ci = static_cast<int>(std::floor((p.x() - origin_.x()) / cell_));
   const int cj = static_cast<int>(std::floor((p.y() - origin_.y()) / cell_));

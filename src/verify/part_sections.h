@@ -46,7 +46,9 @@ struct NearestPoint {
 // knows the segments crossing its band, for the exact inside test near the contour.
 class Section {
  public:
-  Section(std::vector<Segment2> segments, double margin_mm);
+  // Without `with_nearest` (inside tests only: contains, surely_holds), nearest() may not be
+  // called; the section is then about half the work to build.
+  Section(std::vector<Segment2> segments, double margin_mm, bool with_nearest = true);
 
   bool empty() const { return segments_.empty(); }
   // Inside, or within `tolerance_mm` (at most the margin) outside.
@@ -74,6 +76,7 @@ class Section {
 
   std::vector<Segment2> segments_;
   double margin_ = 0.0;
+  bool with_nearest_ = true;
   Vec2 origin_ = Vec2::Zero();
   int nx_ = 0, ny_ = 0;
   double cell_ = 0.5;
