@@ -112,6 +112,10 @@ Result<Settings> prusa_object_settings(const print_model::PrintProfile& print,
       // PrusaSlicer's default (70 mm²) turns every small section of the toy (ears, legs,
       // tail) solid, which the mass model would not see.
       {"solid_infill_below_area", "0"},
+      // The vertical shells the layer model computes (docs/layer_model.md). PrusaSlicer 2.5's
+      // default is off, and then discover_horizontal_shells grows every shell narrower than
+      // three lines by 1.35 mm: on Spot at 80 mm, 12 % more solid infill than the model has.
+      {"ensure_vertical_shell_thickness", "1"},
       {"extrusion_width", width},
       {"perimeter_extrusion_width", width},
       {"external_perimeter_extrusion_width", width},
