@@ -102,6 +102,19 @@ mesh::TriangleMesh cells_mesh(const mass::Grid& g, const std::vector<std::size_t
 
 namespace {
 
+// A cell's infill anchors beyond the calibration cube's share (docs/layer_model.md): the
+// slicer lays fraction × V + κ(1 − fraction)(E − r·V), with V the sparse volume, E its
+// boundary length × layer height, κ the profile's anchor_mm and r the cube's boundary per
+// area; so the fraction scales V − κ(E − r·V) and κ(E − r·V) is laid whatever it is. At most
+// half of V (a sliver of sparse infill is mostly anchors).
+mass::Moments infill_anchor(const mass::Moments& volume, const mass::Moments& edge,
+                            const print_model::DensityProfile& profile) {
+  if (!(profile.anchor_mm > 0)) return {};
+  mass::Moments anchor = profile.anchor_mm * (edge - profile.cube_edge_per_mm2 * volume);
+  if (anchor.zeroth > 0.5 * volume.zeroth) anchor = (0.5 * volume.zeroth / anchor.zeroth) * anchor;
+  return anchor;
+}
+
 // The layer, lattice and grid counts over U's bounding box, refused before any memory is
 // taken (the lattice only for the 3D-shell model).
 Status check_work(const PreparedUpper& upper, const DesignSettings& s, const Sizes& sizes) {
@@ -316,6 +329,7 @@ void place_levels(const DesignProblem& p, const std::vector<double>& nominal, De
     level.fraction = printed;
     level.cells.push_back(p.regions.cells[i]);
     level.infill_volume_mm3 += p.regions.infill[i].zeroth;
+    level.anchor_mm3 += p.regions.anchor_mm3[i];
   }
   for (auto& [key, level] : by_level) {
     level.region = cells_mesh(d.grid, level.cells);
@@ -406,9 +420,15 @@ Result<UpperModel> model_upper(const PreparedUpper& upper, const DesignSettings&
   const std::vector<mass::Moments>& cell_infill = printed.sparse;
   for (std::size_t c = 0; c < cell_infill.size(); ++c) {
     if (cell_infill[c].zeroth <= 0) continue;
+    mass::Moments volume = cell_infill[c];
+    const mass::Moments anchor = c < printed.sparse_edge.size()
+                                     ? infill_anchor(volume, printed.sparse_edge[c], s.density)
+                                     : mass::Moments{};
+    volume -= anchor;
     r.cells.push_back(c);
-    r.infill.push_back(cell_infill[c]);
-    r.infill_total += cell_infill[c];
+    r.infill.push_back(volume);
+    r.anchor_mm3.push_back(anchor.zeroth);
+    r.infill_total += volume;
   }
   r.made_for = s;
   r.upper_triangles = upper.mesh.triangles.size();
@@ -420,8 +440,9 @@ bool models_upper_for(const UpperModel& m, const DesignSettings& s, const Prepar
   const print_model::PrintProfile &a = f.print, &b = s.print;
   const Sizes sizes = choose_sizes(s, upper.height_mm);
   return shell_model(f) == shell_model(s) && f.density.slicer == s.density.slicer &&
-         a.nozzle_mm == b.nozzle_mm && a.line_width_mm == b.line_width_mm &&
-         a.layer_height_mm == b.layer_height_mm &&
+         f.density.anchor_mm == s.density.anchor_mm &&
+         f.density.cube_edge_per_mm2 == s.density.cube_edge_per_mm2 && a.nozzle_mm == b.nozzle_mm &&
+         a.line_width_mm == b.line_width_mm && a.layer_height_mm == b.layer_height_mm &&
          a.first_layer_height() == b.first_layer_height() && a.perimeters == b.perimeters &&
          a.top_layers == b.top_layers && a.bottom_layers == b.bottom_layers &&
          f.cell_mm == s.cell_mm && f.lattice_mm == s.lattice_mm && f.max_layers == s.max_layers &&

@@ -55,6 +55,7 @@ struct InfillLevel {
   double nominal_percent = 0.0;    // the slicer setting that gives it (density profile)
   std::vector<std::size_t> cells;  // grid indices
   double infill_volume_mm3 = 0.0;  // sparse-infill volume of U in these cells
+  double anchor_mm3 = 0.0;         // the anchors' share beyond the cube's (RegionRecord)
   mesh::TriangleMesh region;       // union of the cells, closed, toy frame
 };
 
@@ -85,15 +86,18 @@ struct Design {
 // U's regions as the slicer will print them (upper_print_model.h), in U's frame (interface
 // z = 0): the region grid, what the slicer lays where U is all solid, and the sparse-infill
 // volume of each grid cell that has any. The first and largest part of design_toy's work; it
-// depends on U, the print profile, the density profile's slicer and the cell and lattice sizes
-// only, so designs of one U that differ in anything else (the margin limit, the weights, the
-// materials) share it (design_for_print, --base-material auto).
+// depends on U, the print profile, the density profile's slicer and anchors and the cell and
+// lattice sizes only, so designs of one U that differ in anything else (the margin limit, the
+// weights, the materials) share it (design_for_print, --base-material auto).
 struct UpperModel {
   mass::Grid grid;
   double lattice_mm = 0.0;
   mass::Moments solid;
-  std::vector<std::size_t> cells;     // grid index of each region
-  std::vector<mass::Moments> infill;  // sparse-infill volume moments of each region
+  std::vector<std::size_t> cells;  // grid index of each region
+  // Sparse-infill volume moments of each region, less its anchors' share (what a fraction
+  // scales), and that share: the region lays fraction × infill + anchor (docs/layer_model.md).
+  std::vector<mass::Moments> infill;
+  std::vector<double> anchor_mm3;
   mass::Moments infill_total;
   mass::Moments shell() const { return solid - infill_total; }
   // What it was made from (models_upper_for).

@@ -45,6 +45,7 @@ PrintedUpper print_upper(const mesh::TriangleMesh& upper, const DesignSettings& 
   p.solid = layer_model::solid_moments(printed) + layer_model::doubled_moments(printed) +
             layer_model::bridge_moments(printed);
   p.sparse = layer_model::sparse_moments(printed, grid);
+  p.sparse_edge = layer_model::sparse_edge_moments(printed, grid);
   return p;
 }
 

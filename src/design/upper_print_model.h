@@ -19,6 +19,8 @@ namespace rolypoly::design {
 struct PrintedUpper {
   mass::Moments solid;                // what the slicer lays where U is all solid
   std::vector<mass::Moments> sparse;  // sparse-infill volume of each grid cell
+  // Each cell's sparse boundary length × layer height (the layer model only; empty else).
+  std::vector<mass::Moments> sparse_edge;
 };
 
 // "prusa-slicer layers" or "3d shell": the model print_upper uses for these settings, as

@@ -78,6 +78,9 @@ PrintedPart print_part(const mesh::TriangleMesh& part, const print_model::PrintP
   for (std::size_t i = 0; i < shapes.size(); ++i) {
     out.layers[i].outline = to_loops(shapes[i].outline);
     out.layers[i].sparse = to_loops(sparse[i]);
+    if (!sparse[i].empty())
+      out.layers[i].sparse_edge =
+          to_loops(difference_of(sparse[i], offset_of(sparse[i], -kSparseEdgeBandMm)));
     out.layers[i].doubled = to_loops(doubled[i]);
     out.layers[i].bridged = to_loops(bridged[i]);
     out.layers[i].bridge_excess_mm = bridge_excess_mm(print, shapes[i].height_mm);
@@ -119,17 +122,21 @@ mass::Moments sparse_total(const PrintedPart& part) {
   return layer_prisms(part, &PrintedLayer::sparse, whole);
 }
 
-std::vector<mass::Moments> sparse_moments(const PrintedPart& part, const mass::Grid& g) {
+namespace {
+
+// Per grid cell, the prisms of each layer's `loops` clipped to the cell.
+std::vector<mass::Moments> cell_prisms(const PrintedPart& part, const mass::Grid& g,
+                                       Loops PrintedLayer::*loops) {
   std::vector<mass::Moments> cells(g.size());
   for (const PrintedLayer& l : part.layers) {
-    if (l.sparse.empty()) continue;
+    if ((l.*loops).empty()) continue;
     const int k = static_cast<int>(std::floor((l.slice_mm - g.origin.z()) / g.cell_mm));
     if (k < 0 || k >= g.nz) continue;
-    const ClipperLib::Paths sparse = to_paths(l.sparse);
+    const ClipperLib::Paths paths = to_paths(l.*loops);
     const double x0 = g.origin.x(), y0 = g.origin.y(), c = g.cell_mm;
     for (int j = 0; j < g.ny; ++j) {
       const ClipperLib::Paths row =
-          intersection_of(sparse, rectangle(x0, y0 + j * c, x0 + g.nx * c, y0 + (j + 1) * c));
+          intersection_of(paths, rectangle(x0, y0 + j * c, x0 + g.nx * c, y0 + (j + 1) * c));
       if (row.empty()) continue;
       for (int i = 0; i < g.nx; ++i) {
         const ClipperLib::Paths cell = intersection_of(
@@ -139,6 +146,18 @@ std::vector<mass::Moments> sparse_moments(const PrintedPart& part, const mass::G
       }
     }
   }
+  return cells;
+}
+
+}  // namespace
+
+std::vector<mass::Moments> sparse_moments(const PrintedPart& part, const mass::Grid& g) {
+  return cell_prisms(part, g, &PrintedLayer::sparse);
+}
+
+std::vector<mass::Moments> sparse_edge_moments(const PrintedPart& part, const mass::Grid& g) {
+  std::vector<mass::Moments> cells = cell_prisms(part, g, &PrintedLayer::sparse_edge);
+  for (mass::Moments& m : cells) m = (1.0 / kSparseEdgeBandMm) * m;
   return cells;
 }
 

@@ -32,6 +32,7 @@ struct PrintedLayer {
   double slice_mm = 0.0;                 // where the slicer cuts the mesh: its middle
   Loops outline;                         // the material of the layer
   Loops sparse;                          // where sparse infill goes
+  Loops sparse_edge;                     // a band kSparseEdgeBandMm wide inside its boundary
   Loops doubled;                         // where the infill overlaps the perimeters
   Loops bridged;                         // where bridges lay more than the layer height
   double bridge_excess_mm = 0.0;         // how much more, per mm² of bridge
@@ -62,6 +63,12 @@ mass::Moments bridge_moments(const PrintedPart& part);
 // Moments of the sparse-infill volume in each cell of the grid. A layer belongs to the cell
 // its slice height is in, as the slicer assigns it to the modifier volume cut there.
 std::vector<mass::Moments> sparse_moments(const PrintedPart& part, const mass::Grid& grid);
+// Per cell, the sparse area's boundary length times the layer height (mm²), as moments: where
+// the slicer anchors and joins its infill lines along the perimeters and skins, which a
+// calibration cube has in its own proportion to its area (docs/layer_model.md). Measured from
+// a band kSparseEdgeBandMm wide inside the boundary; the walls between cells are no boundary.
+std::vector<mass::Moments> sparse_edge_moments(const PrintedPart& part, const mass::Grid& grid);
+inline constexpr double kSparseEdgeBandMm = 0.05;
 // The whole sparse-infill volume.
 mass::Moments sparse_total(const PrintedPart& part);
 

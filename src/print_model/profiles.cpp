@@ -278,6 +278,19 @@ Result<DensityProfile> parse_density(std::string_view text, std::string_view nam
           std::string(name));
     d.points.emplace_back(x, y);
   }
+  if (auto a = doc->find("anchor"); a != doc->end()) {
+    auto number = [&](const char* key) -> double {
+      auto v = a->is_object() ? a->find(key) : a->end();
+      return v != a->end() && v->is_number() ? v->get<double>() : -1.0;
+    };
+    d.anchor_mm = number("mm");
+    d.cube_edge_per_mm2 = number("cube_edge_per_mm2");
+    if (!(d.anchor_mm >= 0 && d.anchor_mm <= 1 && d.cube_edge_per_mm2 >= 0 &&
+          d.cube_edge_per_mm2 <= 10))
+      return make_error(ErrorCode::kParse,
+                        "\"anchor\" must be {\"mm\": 0..1, \"cube_edge_per_mm2\": 0..10}",
+                        std::string(name));
+  }
   return d;
 }
 

@@ -90,6 +90,12 @@ struct DensityProfile {
   std::string slicer;
   std::string pattern;
   std::vector<std::pair<double, double>> points;  // (nominal %, fraction), increasing
+  // Infill anchors (docs/layer_model.md): along the boundary of a sparse area the slicer joins
+  // and anchors its lines, laying anchor_mm × (1 − fraction) mm² more per mm of boundary and
+  // mm of layer height than the fraction says; the calibration cube's fractions hold its own
+  // share of it, cube_edge_per_mm2 of boundary per mm² of its sparse area. 0: not measured.
+  double anchor_mm = 0.0;
+  double cube_edge_per_mm2 = 0.0;
 
   double fraction_for_nominal(double nominal_percent) const;
   // Inverse of fraction_for_nominal; clamps to the measured range.

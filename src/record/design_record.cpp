@@ -159,7 +159,10 @@ json settings_json(const SettingsRecord& s) {
             {"measured", s.density_profile.measured},
             {"slicer", s.density_profile.slicer},
             {"pattern", s.density_profile.pattern},
-            {"points_nominal_percent_fraction", points}}},
+            {"points_nominal_percent_fraction", points},
+            {"anchor",
+             {{"mm", s.density_profile.anchor_mm},
+              {"cube_edge_per_mm2", s.density_profile.cube_edge_per_mm2}}}}},
           {"weights",
            {{"lambda_s", s.weights.shape},
             {"lambda_p", s.weights.stability},
@@ -443,6 +446,10 @@ SettingsRecord read_settings(const Node& n) {
   for (std::size_t i = 0; i < points.size(); ++i)
     s.density_profile.points.emplace_back(points.item(i).item(0).number(0, 100),
                                           points.item(i).item(1).number(0, 1));
+  if (d.has("anchor")) {  // records before the anchors were modelled have none
+    s.density_profile.anchor_mm = d["anchor"]["mm"].number(0, 1);
+    s.density_profile.cube_edge_per_mm2 = d["anchor"]["cube_edge_per_mm2"].number(0, 10);
+  }
   const Node w = n["weights"];
   s.weights = {w["lambda_s"].number(0, kHuge), w["lambda_p"].number(0, kHuge),
                w["lambda_d"].number(0, kHuge)};
@@ -567,6 +574,7 @@ RegionRecord read_region(const Node& n, long cells) {
   r.nominal_percent = n["nominal_infill_percent"].number(0, 100);
   r.fraction = n["volume_fraction"].number(0, 1);
   r.infill_volume_mm3 = n["infill_volume_mm3"].number(0, kHuge);
+  if (n.has("anchor_mm3")) r.anchor_mm3 = n["anchor_mm3"].number(-kHuge, kHuge);
   const Node c = n["cells"];
   r.cells.reserve(c.size());
   for (std::size_t i = 0; i < c.size(); ++i) {
@@ -690,6 +698,7 @@ json to_json(const DesignRecord& r) {
     regions.push_back({{"nominal_infill_percent", level.nominal_percent},
                        {"volume_fraction", level.fraction},
                        {"infill_volume_mm3", level.infill_volume_mm3},
+                       {"anchor_mm3", level.anchor_mm3},
                        {"cells", level.cells},
                        {"file", text_or_null(level.file)}});
   doc["regions"] = std::move(regions);

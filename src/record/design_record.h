@@ -96,6 +96,9 @@ struct RegionRecord {
   double infill_volume_mm3 = 0.0;  // sparse-infill volume of U in the region
   std::vector<int> cells;          // grid cells, i + nx·(j + ny·k)
   std::string file;                // the region's mesh, relative to the folder
+  // What the slicer's infill anchors lay there beyond the calibration cube's share of them:
+  // the region's sparse infill is fraction × infill_volume_mm3 + anchor_mm3 (can be < 0).
+  double anchor_mm3 = 0.0;
 };
 
 // The analysis's verdict (analysis/verdict.h): the one answer the summary, the report and the

@@ -105,6 +105,7 @@ DesignRecord make_design_record(const design::Design& d, const DesignInputs& in,
                         {},
                         files.region_stl(level)};
     region.cells.assign(level.cells.begin(), level.cells.end());
+    region.anchor_mm3 = level.anchor_mm3;
     r.regions.push_back(std::move(region));
   }
   r.result.check = d.check;

@@ -263,7 +263,8 @@ Result<VerifyReport> verify_print(const std::filesystem::path& gcode_path, const
     const gcode::ClassTotals& t = um.by_region[static_cast<std::size_t>(l)];
     double deposited = t[kSparse].volume.zeroth;
     if (dr.nominal_percent >= 99.95) deposited += t[kSolid].volume.zeroth;  // printed solid
-    report.regions.push_back({dr.nominal_percent, dr.fraction * dr.infill_volume_mm3, deposited});
+    report.regions.push_back(
+        {dr.nominal_percent, dr.fraction * dr.infill_volume_mm3 + dr.anchor_mm3, deposited});
   }
   report.upper_sparse_outside_regions_mm3 =
       um.by_region[static_cast<std::size_t>(n)][kSparse].volume.zeroth +

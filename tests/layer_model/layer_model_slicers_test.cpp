@@ -21,12 +21,13 @@ const std::string kCli = ROLYPOLY_CLI_PATH;
 const std::string kProfiles = std::string(ROLYPOLY_SOURCE_DIR) + "/profiles";
 const std::string kMeshes = std::string(ROLYPOLY_TEST_DATA_DIR) + "/mesh";
 
-// Height within 0.2 mm, the target. Mass and sideways: what the model reaches today (measured
-// 2026-12-24, PrusaSlicer: +1.0 to +2.0 % and 0.07 to 0.15 mm; CuraEngine's 3D shell −0.1 %
-// and 0.14 mm), not yet the targets of 1 % and 0.05 mm (docs/layer_model.md says what is left).
-constexpr double kMassFraction = 0.025;
+// The targets for PrusaSlicer (measured 2026-12-25: mass +0.1 to +0.6 %, height 0.04
+// to 0.13 mm, sideways 0.006 to 0.009 mm). CuraEngine's designs keep the 3D shell (measured
+// −0.1 % and 0.14 mm sideways): not yet the sideways target.
+constexpr double kMassFraction = 0.01;
 constexpr double kHeightMm = 0.2;
-constexpr double kSidewaysMm = 0.2;
+constexpr double kSidewaysMm = 0.05;
+constexpr double kCuraSidewaysMm = 0.2;
 
 struct Case {
   std::string mesh;
@@ -87,7 +88,8 @@ void expect_sliced_as_designed(const Case& c) {
       ref->part("upper")->mass_g, ref->part("base")->mass_g);
   EXPECT_NEAR(ref->toy_mass_g, mass, kMassFraction * mass);
   EXPECT_NEAR(ref->toy_com_mm.z(), com.z(), kHeightMm);
-  EXPECT_LT((ref->toy_com_mm.head<2>() - com.head<2>()).norm(), kSidewaysMm);
+  EXPECT_LT((ref->toy_com_mm.head<2>() - com.head<2>()).norm(),
+            c.slicer == "prusa-slicer" ? kSidewaysMm : kCuraSidewaysMm);
 }
 
 TEST(LayerModelSlicers, SpotAt40mmSlicedByPrusaSlicerIsTheDesignedToy) {

@@ -58,6 +58,29 @@ TEST(PrintedPart, PrusaSlicersBoxHasSparseInfillInsideThePerimetersBetweenItsSki
   EXPECT_NEAR(sparse.centroid().z(), 0.8 + 41 * 0.2 / 2, 1e-9);
 }
 
+TEST(PrintedPart, TheSparseEdgeIsTheBoundaryOfTheSparseAreaTimesTheLayerHeight) {
+  const mesh::TriangleMesh box = test::box_mesh(Vec3(0, 0, 0), Vec3(20, 20, 10));
+  const PrintedPart p = print_part(box, standard_print(), ShellRules::kPrusaSlicer);
+  // The 41 sparse layers' squares: a band β wide inside a square of side a has 4aβ − 4β².
+  const double a = 20.0 - 2.0 * prusa_inset_mm(), b = kSparseEdgeBandMm;
+  const double per_layer = 4.0 * a - 4.0 * b;
+  // Four cells split the square: the walls between them are no boundary of sparse infill.
+  mass::Grid grid;
+  grid.origin = Vec3(0, 0, 0);
+  grid.cell_mm = 10.0;
+  grid.nx = grid.ny = 2;
+  grid.nz = 1;
+  const std::vector<mass::Moments> cells = sparse_edge_moments(p, grid);
+  mass::Moments total;
+  for (const mass::Moments& m : cells) {
+    EXPECT_NEAR(m.zeroth, 41 * 0.2 * per_layer / 4.0, 1e-6 * per_layer);
+    total += m;
+  }
+  EXPECT_NEAR(total.zeroth, 41 * 0.2 * per_layer, 1e-5 * per_layer);
+  EXPECT_NEAR(total.centroid().x(), 10.0, 1e-9);
+  EXPECT_NEAR(total.centroid().y(), 10.0, 1e-9);
+}
+
 TEST(PrintedPart, CurasBoxHasItsWallsOfWholeLineWidths) {
   const mesh::TriangleMesh box = test::box_mesh(Vec3(0, 0, 0), Vec3(20, 20, 10));
   const PrintedPart p = print_part(box, standard_print(), ShellRules::kCuraEngine);

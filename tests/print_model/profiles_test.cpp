@@ -109,6 +109,39 @@ TEST(Profiles, EveryShippedDensityProfileIsMonotoneAndInvertible) {
   }
 }
 
+TEST(Profiles, ShippedPrusaSlicerProfilesCarryTheirInfillAnchors) {
+  for (const std::string& id : list_profiles(kProfiles, "density")) {
+    Result<DensityProfile> d = load_density(kProfiles / "density" / (id + ".json"));
+    ASSERT_TRUE(d) << d.error().describe();
+    if (d->slicer != "prusa-slicer") {
+      EXPECT_EQ(d->anchor_mm, 0.0) << id;
+      continue;
+    }
+    EXPECT_GT(d->anchor_mm, 0.0) << id;
+    EXPECT_LT(d->anchor_mm, 0.45) << id << ": more than a line width per mm of boundary";
+    // The 30 mm cube's sparse square, 0.7338 mm inside each face: 4 / (30 − 2 × 0.7338).
+    EXPECT_NEAR(d->cube_edge_per_mm2, 4.0 / (30.0 - 2 * 0.7338), 1e-4) << id;
+  }
+}
+
+TEST(Profiles, AnAnchorIsOptionalAndChecked) {
+  const char* points = R"("points": [[0, 0], [100, 1]])";
+  Result<DensityProfile> none = parse_density(std::string("{") + points + "}", "a.json");
+  ASSERT_TRUE(none);
+  EXPECT_EQ(none->anchor_mm, 0.0);
+  Result<DensityProfile> some = parse_density(
+      std::string("{") + points + R"(, "anchor": {"mm": 0.1, "cube_edge_per_mm2": 0.14}})",
+      "b.json");
+  ASSERT_TRUE(some) << some.error().describe();
+  EXPECT_DOUBLE_EQ(some->anchor_mm, 0.1);
+  EXPECT_DOUBLE_EQ(some->cube_edge_per_mm2, 0.14);
+  Result<DensityProfile> bad =
+      parse_density(std::string("{") + points + R"(, "anchor": {"mm": -1}})", "c.json");
+  ASSERT_FALSE(bad);
+  EXPECT_EQ(bad.error().where, "c.json");
+  EXPECT_NE(bad.error().message.find("anchor"), std::string::npos);
+}
+
 TEST(Profiles, NominalProfileIsLabelledUnmeasured) {
   Result<DensityProfile> d = load_density(kProfiles / "density" / "nominal.json");
   ASSERT_TRUE(d);

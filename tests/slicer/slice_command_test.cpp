@@ -60,7 +60,7 @@ std::string SliceCommand::design_log_;
 
 struct RegionFigures {
   double nominal_percent = 0, fraction = 0, infill_volume_mm3 = 0;
-  double predicted_mm3 = 0;  // fraction × infill volume
+  double predicted_mm3 = 0;  // fraction × infill volume + the anchors' share
   double sparse_mm3 = 0;     // deposited, sparse-infill class
   double infill_mm3 = 0;     // deposited, sparse + solid infill classes
 };
@@ -81,7 +81,7 @@ std::vector<RegionFigures> measure_regions(const fs::path& gcode, const json& d,
     f.nominal_percent = r["nominal_infill_percent"];
     f.fraction = r["volume_fraction"];
     f.infill_volume_mm3 = r["infill_volume_mm3"];
-    f.predicted_mm3 = f.fraction * f.infill_volume_mm3;
+    f.predicted_mm3 = f.fraction * f.infill_volume_mm3 + r.value("anchor_mm3", 0.0);
     regions.push_back(f);
   }
   // The plate map read here by hand, not by the record module.
@@ -194,7 +194,13 @@ void design_slice_and_check(SlicerKind kind, const std::string& slicer_flag) {
                         {"pattern", "gyroid"},
                         {"points", json::array({json::array({0, 0.0}), json::array({10, f10}),
                                                 json::array({40, f40}), json::array({100, 1.0})})}};
-  write_text(dir.file("profile.json"), profile.dump());
+  json with_anchor = profile;
+  // The cube measures fractions only; the anchors along the sparse areas' boundaries are the
+  // shipped PrusaSlicer profile's, measured on Spot's U (docs/layer_model.md).
+  if (kind == SlicerKind::kPrusaSlicer)
+    with_anchor["anchor"] = json::parse(
+        read_text(kProfiles / "density" / "prusaslicer_gyroid_0.4n_0.2l.json"))["anchor"];
+  write_text(dir.file("profile.json"), with_anchor.dump());
   const std::string folder = dir.file("toy");
   const test::CommandResult d =
       test::run_command({kCli, "design", kExample.string(), "--up", "+y", "--height", "40",

@@ -22,6 +22,8 @@
 #include <sstream>
 #include <string>
 
+#include "mesh/mesh_reader.h"
+#include "mesh/write_stl.h"
 #include "support/gcode_reference.h"
 #include "support/run_command.h"
 #include "verify/verify.h"
@@ -404,8 +406,24 @@ TEST_F(VerifySlicers, AGcodePostProcessedForAnotherDesignIsRefused) {
 
 TEST_F(VerifySlicers, ALeaningToyGetsItsOwnVerdictWithLeanOffAxisAndMargin) {
   NEED_PRUSA();
-  // Spot at 40 mm as sliced (without design --slicer's loop) sits 0.3 mm off the axis.
-  test::CommandResult r = verify_cli(defaults(), {"--json"});
+  // The design with U 0.3 mm aside on its base (as a toy glued off its jig's cut-out): the
+  // print of the unmoved design then sits about 0.17 mm off the axis of this one.
+  const std::string leaning = dir_->file("leaning_design");
+  if (!fs::exists(leaning)) {
+    fs::create_directories(leaning);
+    for (const char* f : {"design.json", "base.stl"})
+      fs::copy_file(folder_ + "/" + f, leaning + "/" + f);
+    Result<mesh::TriangleMesh> upper = mesh::read_mesh(folder_ + "/upper.stl");
+    ASSERT_TRUE(upper);
+    for (Vec3& p : upper->vertices) p.x() += 0.3;
+    ASSERT_TRUE(mesh::write_stl(*upper, leaning + "/upper.stl", "moved"));
+  }
+  auto verify_leaning = [&](std::vector<std::string> extra) {
+    std::vector<std::string> argv = {kCli, "verify", defaults(), "--design", leaning, "-q"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return test::run_command(argv);
+  };
+  test::CommandResult r = verify_leaning({"--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   const nlohmann::json& v = j["verdict"];
@@ -418,13 +436,13 @@ TEST_F(VerifySlicers, ALeaningToyGetsItsOwnVerdictWithLeanOffAxisAndMargin) {
   const std::string line = v["line"].get<std::string>();
   for (const char* part : {"lean ", "mm off the axis", "margin "})
     EXPECT_NE(line.find(part), std::string::npos) << line;
-  test::CommandResult lenient = verify_cli(defaults(), {"--json", "--max-lean", "30"});
+  test::CommandResult lenient = verify_leaning({"--json", "--max-lean", "30"});
   EXPECT_EQ(nlohmann::json::parse(lenient.out)["verdict"]["verdict"], "rights itself");
   // postprocess fails the export (exit 5) and leaves the file as it was.
   const std::string gcode = dir_->file("leaning.gcode");
   fs::copy_file(defaults(), gcode, fs::copy_options::overwrite_existing);
   test::CommandResult pp =
-      test::run_command({kCli, "postprocess", gcode, "--design", design(), "--no-correct", "-q"});
+      test::run_command({kCli, "postprocess", gcode, "--design", leaning, "--no-correct", "-q"});
   EXPECT_EQ(pp.exit_code, 5) << pp.err;
   EXPECT_NE(pp.err.find("rights itself but leans"), std::string::npos) << pp.err;
   EXPECT_EQ(read_text(gcode), read_text(defaults()));
