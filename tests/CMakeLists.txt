@@ -35,7 +35,9 @@ if(ROLYPOLY_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
   if(BENCH_SOURCES)
-    add_executable(rolypoly_bench ${BENCH_SOURCES})
+    # The matrix benchmark measures with the tests' own G-code analysis.
+    add_executable(rolypoly_bench ${BENCH_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/support/gcode_reference.cpp
+                   ${CMAKE_CURRENT_SOURCE_DIR}/support/run_command.cpp)
     target_include_directories(rolypoly_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(rolypoly_bench PRIVATE rolypoly_lib rolypoly_printer benchmark::benchmark)
     target_compile_definitions(rolypoly_bench PRIVATE

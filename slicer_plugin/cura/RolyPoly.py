@@ -57,6 +57,14 @@ class RolyPoly(Script):
                     "type": "str",
                     "default_value": "rolypoly"
                 },
+                "max_lean_deg": {
+                    "label": "Largest rest lean",
+                    "description": "A toy that rights itself but rests leaning more than this fails the export with a warning (rolypoly postprocess --max-lean).",
+                    "type": "float",
+                    "unit": "°",
+                    "default_value": 1.5,
+                    "minimum_value": "0.1"
+                },
                 "check_only": {
                     "label": "Check only",
                     "description": "Report in the G-code header without correcting the infill extrusion.",
@@ -97,6 +105,9 @@ class RolyPoly(Script):
             diameter = filament_diameter_mm()
             if diameter is not None:
                 command += ["--filament-diameter", "%g" % diameter]
+            max_lean = self.getSettingValueByKey("max_lean_deg")
+            if max_lean is not None and float(max_lean) > 0:
+                command += ["--max-lean", "%g" % float(max_lean)]
             if check_only:
                 command += ["--check-only"]
             command.append(gcode_path)

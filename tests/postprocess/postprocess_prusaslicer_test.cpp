@@ -16,8 +16,7 @@
 #include <sstream>
 #include <string>
 
-#include "mesh/mesh_reader.h"
-#include "mesh/write_stl.h"
+#include "support/moved_design.h"
 #include "support/run_command.h"
 
 namespace rolypoly::postprocess {
@@ -85,17 +84,7 @@ class PostprocessPrusaSlicer : public ::testing::Test {
   // The design with U's mesh moved `dx` mm along x: the printed U, found by its walls, then
   // sits dx off the axis in the toy frame, a known, exact error the correction must take back.
   static std::string shifted_design(double dx) {
-    const std::string dir = dir_->file("shifted_" + std::to_string(dx));
-    if (!fs::exists(dir)) {
-      fs::create_directories(dir);
-      for (const char* f : {"design.json", "base.stl"})
-        fs::copy_file(folder_ + "/" + f, dir + "/" + f);
-      Result<mesh::TriangleMesh> upper = mesh::read_mesh(folder_ + "/upper.stl");
-      EXPECT_TRUE(upper);
-      for (Vec3& v : upper->vertices) v.x() += dx;
-      EXPECT_TRUE(mesh::write_stl(*upper, dir + "/upper.stl", "shifted"));
-    }
-    return dir + "/design.json";
+    return test::design_with_upper_moved(folder_, dir_->file("shifted_" + std::to_string(dx)), dx);
   }
 
   static std::string flipped_design() {  // twice the curvature: it cannot right itself

@@ -252,6 +252,7 @@ def main():
     script.initialize()  # the settings stack from getSettingDataString
     check(script.getSettingValueByKey("rolypoly_path") == "rolypoly", "default executable")
     check(script.getSettingValueByKey("check_only") is False, "default check_only")
+    check(script.getSettingValueByKey("max_lean_deg") == 1.5, "default max_lean_deg")
 
     # The executable goes through a wrapper that records its arguments.
     argv_log = os.path.join(args.work, "argv.txt")
@@ -267,6 +268,9 @@ def main():
     if beside_model:
         add_loaded_model(headless.root, os.path.join(os.path.dirname(args.design), "toy.cura.3mf"))
     script._instance.setProperty("check_only", "value", args.case == "check_only")
+    # The toy of the C++ test, designed for PrusaSlicer and sliced by CuraEngine, rests leaning
+    # about 2°: the maker here allows 5°.
+    script._instance.setProperty("max_lean_deg", "value", 5.0)
 
     with open(args.gcode, encoding="utf-8") as f:
         data = cura_split(f.read())
@@ -291,6 +295,8 @@ def main():
         check("--design" in argv and argv[argv.index("--design") + 1] == args.design,
               "design not passed: %s" % argv)
         check(("--check-only" in argv) == (args.case == "check_only"), "--check-only: %s" % argv)
+        check("--max-lean" in argv and argv[argv.index("--max-lean") + 1] == "5",
+              "max_lean_deg not passed: %s" % argv)
     else:
         check(len(result) == len(data), "list has %d elements, Cura gave %d" % (len(result), len(data)))
         check(result[1:] == data[1:], "G-code below the header changed on failure")

@@ -22,9 +22,8 @@
 #include <sstream>
 #include <string>
 
-#include "mesh/mesh_reader.h"
-#include "mesh/write_stl.h"
 #include "support/gcode_reference.h"
+#include "support/moved_design.h"
 #include "support/run_command.h"
 #include "verify/verify.h"
 
@@ -408,16 +407,8 @@ TEST_F(VerifySlicers, ALeaningToyGetsItsOwnVerdictWithLeanOffAxisAndMargin) {
   NEED_PRUSA();
   // The design with U 0.3 mm aside on its base (as a toy glued off its jig's cut-out): the
   // print of the unmoved design then sits about 0.17 mm off the axis of this one.
-  const std::string leaning = dir_->file("leaning_design");
-  if (!fs::exists(leaning)) {
-    fs::create_directories(leaning);
-    for (const char* f : {"design.json", "base.stl"})
-      fs::copy_file(folder_ + "/" + f, leaning + "/" + f);
-    Result<mesh::TriangleMesh> upper = mesh::read_mesh(folder_ + "/upper.stl");
-    ASSERT_TRUE(upper);
-    for (Vec3& p : upper->vertices) p.x() += 0.3;
-    ASSERT_TRUE(mesh::write_stl(*upper, leaning + "/upper.stl", "moved"));
-  }
+  const std::string leaning =
+      test::design_with_upper_moved(folder_, dir_->file("leaning_design"), 0.3);
   auto verify_leaning = [&](std::vector<std::string> extra) {
     std::vector<std::string> argv = {kCli, "verify", defaults(), "--design", leaning, "-q"};
     argv.insert(argv.end(), extra.begin(), extra.end());
