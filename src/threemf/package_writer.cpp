@@ -14,6 +14,13 @@ namespace {
 
 constexpr std::string_view kModelPart = "3D/3dmodel.model";
 
+// The longest vertex line: three shortest round-trip doubles of at most 24 characters
+// ("-2.2250738585072014e-308"); a triangle line: three indices of at most 20 digits.
+constexpr std::size_t kLongestVertexLine = 31 + 3 * 24;
+constexpr std::size_t kLongestTriangleLine = 38 + 3 * 20;
+constexpr std::size_t kLineBuffer = 128;
+static_assert(kLongestVertexLine <= kLineBuffer && kLongestTriangleLine <= kLineBuffer);
+
 constexpr std::string_view kContentTypesStart =
     R"(<?xml version="1.0" encoding="UTF-8"?>
 <Types xmlns="http://schemas.openxmlformats.org/package/2006/content-types">
@@ -77,18 +84,35 @@ void append_object(std::string& out, const ModelObject& object, std::size_t inde
     }
     out += "   </metadatagroup>\n";
   }
+  // Room for the longest lines: growing a string of tens of megabytes copies it, and pages
+  // reserved but never written cost nothing.
+  std::size_t vertices = 0, triangles = 0;
+  for (const ModelVolume& volume : object.volumes) {
+    vertices += volume.mesh->vertices.size();
+    triangles += volume.mesh->triangles.size();
+  }
+  out.reserve(out.size() + vertices * kLongestVertexLine + triangles * kLongestTriangleLine + 256);
   out += "   <mesh>\n    <vertices>\n";
+  // Each line is formatted into `line` and appended: the same text as formatting onto the
+  // string, without a formatting buffer for each and the string's zero-filled growth.
+  char line[kLineBuffer];
+  auto add_line = [&](const fmt::format_to_n_result<char*>& r) {
+    assert(r.size <= sizeof line && "a mesh line longer than its buffer");
+    out.append(line, r.out);
+  };
   for (const ModelVolume& volume : object.volumes) {
     // "{}" is the shortest text that reads back as the same double.
     for (const Vec3& p : volume.mesh->vertices)
-      fmt::format_to(it, "     <vertex x=\"{}\" y=\"{}\" z=\"{}\"/>\n", p.x(), p.y(), p.z());
+      add_line(fmt::format_to_n(line, sizeof line, "     <vertex x=\"{}\" y=\"{}\" z=\"{}\"/>\n",
+                                p.x(), p.y(), p.z()));
   }
   out += "    </vertices>\n    <triangles>\n";
   std::size_t first_vertex = 0;
   for (const ModelVolume& volume : object.volumes) {
     for (const mesh::Triangle& t : volume.mesh->triangles)
-      fmt::format_to(it, "     <triangle v1=\"{}\" v2=\"{}\" v3=\"{}\"/>\n", t[0] + first_vertex,
-                     t[1] + first_vertex, t[2] + first_vertex);
+      add_line(fmt::format_to_n(line, sizeof line,
+                                "     <triangle v1=\"{}\" v2=\"{}\" v3=\"{}\"/>\n",
+                                t[0] + first_vertex, t[1] + first_vertex, t[2] + first_vertex));
     first_vertex += volume.mesh->vertices.size();
   }
   out += "    </triangles>\n   </mesh>\n  </object>\n";
