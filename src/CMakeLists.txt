@@ -102,7 +102,8 @@ rolypoly_library(rolypoly_print_model TOPICS print_model
   PRIVATE_DEPENDS nlohmann_json::nlohmann_json)
 rolypoly_library(rolypoly_layer_model TOPICS layer_model
   PRIVATE_HEADERS layer_model/clipper_paths.h layer_model/polygon_moments.h
-                  layer_model/shell_rules.h layer_model/slice_mesh.h
+                  layer_model/layer_threads.h layer_model/shell_rules.h
+                  layer_model/slice_mesh.h
   DEPENDS rolypoly_mass rolypoly_print_model
   PRIVATE_DEPENDS PkgConfig::POLYCLIPPING)
 rolypoly_library(rolypoly_design TOPICS design

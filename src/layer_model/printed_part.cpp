@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "clipper_paths.h"
+#include "layer_threads.h"
 #include "polygon_moments.h"
 #include "shell_rules.h"
 #include "slice_mesh.h"
@@ -124,28 +125,89 @@ mass::Moments sparse_total(const PrintedPart& part) {
 
 namespace {
 
+struct Box {
+  ClipperLib::cInt x0, y0, x1, y1;
+};
+
+Box box_of(const ClipperLib::Path& p) {
+  Box b{p[0].X, p[0].Y, p[0].X, p[0].Y};
+  for (const ClipperLib::IntPoint& q : p) {
+    b.x0 = std::min(b.x0, q.X);
+    b.x1 = std::max(b.x1, q.X);
+    b.y0 = std::min(b.y0, q.Y);
+    b.y1 = std::max(b.y1, q.Y);
+  }
+  return b;
+}
+
+std::vector<Box> boxes_of(const ClipperLib::Paths& paths) {
+  std::vector<Box> boxes;
+  boxes.reserve(paths.size());
+  for (const ClipperLib::Path& p : paths) boxes.push_back(box_of(p));
+  return boxes;
+}
+
+// The paths whose boxes meet the band [lo, hi] of x (y when `along_y`): the others neither
+// add to nor take from the area inside it, so they are left out of its clipping.
+ClipperLib::Paths meeting(const ClipperLib::Paths& paths, const std::vector<Box>& boxes,
+                          ClipperLib::cInt lo, ClipperLib::cInt hi, bool along_y) {
+  ClipperLib::Paths out;
+  for (std::size_t p = 0; p < paths.size(); ++p) {
+    const Box& b = boxes[p];
+    if (along_y ? b.y1 >= lo && b.y0 <= hi : b.x1 >= lo && b.x0 <= hi) out.push_back(paths[p]);
+  }
+  return out;
+}
+
+// One layer's `loops` cut into the grid cells of its row k, their prisms added into `cells`:
+// by rows of cells, then each row by cells.
+void add_layer_cells(const PrintedLayer& l, const Loops& loops, const mass::Grid& g, int k,
+                     std::vector<mass::Moments>& cells) {
+  const ClipperLib::Paths paths = to_paths(loops);
+  const std::vector<Box> boxes = boxes_of(paths);
+  const double x0 = g.origin.x(), y0 = g.origin.y(), c = g.cell_mm;
+  for (int j = 0; j < g.ny; ++j) {
+    const ClipperLib::Paths band = rectangle(x0, y0 + j * c, x0 + g.nx * c, y0 + (j + 1) * c);
+    const ClipperLib::Paths near = meeting(paths, boxes, band[0][0].Y, band[0][2].Y, true);
+    if (near.empty()) continue;
+    const ClipperLib::Paths row = intersection_of(near, band);
+    if (row.empty()) continue;
+    const std::vector<Box> row_boxes = boxes_of(row);
+    for (int i = 0; i < g.nx; ++i) {
+      const ClipperLib::Paths square =
+          rectangle(x0 + i * c, y0 + j * c, x0 + (i + 1) * c, y0 + (j + 1) * c);
+      const ClipperLib::Paths in_column =
+          meeting(row, row_boxes, square[0][0].X, square[0][1].X, false);
+      if (in_column.empty()) continue;
+      const ClipperLib::Paths cell = intersection_of(in_column, square);
+      if (cell.empty()) continue;
+      cells[g.index(i, j, k)] += prism(area_moments(cell), l.bottom_mm, l.top_mm);
+    }
+  }
+}
+
 // Per grid cell, the prisms of each layer's `loops` clipped to the cell.
 std::vector<mass::Moments> cell_prisms(const PrintedPart& part, const mass::Grid& g,
                                        Loops PrintedLayer::*loops) {
   std::vector<mass::Moments> cells(g.size());
-  for (const PrintedLayer& l : part.layers) {
-    if ((l.*loops).empty()) continue;
-    const int k = static_cast<int>(std::floor((l.slice_mm - g.origin.z()) / g.cell_mm));
-    if (k < 0 || k >= g.nz) continue;
-    const ClipperLib::Paths paths = to_paths(l.*loops);
-    const double x0 = g.origin.x(), y0 = g.origin.y(), c = g.cell_mm;
-    for (int j = 0; j < g.ny; ++j) {
-      const ClipperLib::Paths row =
-          intersection_of(paths, rectangle(x0, y0 + j * c, x0 + g.nx * c, y0 + (j + 1) * c));
-      if (row.empty()) continue;
-      for (int i = 0; i < g.nx; ++i) {
-        const ClipperLib::Paths cell = intersection_of(
-            row, rectangle(x0 + i * c, y0 + j * c, x0 + (i + 1) * c, y0 + (j + 1) * c));
-        if (cell.empty()) continue;
-        cells[g.index(i, j, k)] += prism(area_moments(cell), l.bottom_mm, l.top_mm);
-      }
-    }
+  const std::size_t n = part.layers.size();
+  std::vector<int> row(n);  // the grid row of each layer's slice height
+  for (std::size_t i = 0; i < n; ++i)
+    row[i] = static_cast<int>(std::floor((part.layers[i].slice_mm - g.origin.z()) / g.cell_mm));
+  // Runs of layers on threads of their own, each run whole rows of cells: every cell sums
+  // its layers in order on one thread, as one thread doing all would.
+  std::vector<std::size_t> bounds = run_bounds(n, threads_for(n, 16));
+  for (std::size_t t = 1; t + 1 < bounds.size(); ++t) {
+    bounds[t] = std::max(bounds[t], bounds[t - 1]);
+    while (bounds[t] > 0 && bounds[t] < n && row[bounds[t]] == row[bounds[t] - 1]) ++bounds[t];
   }
+  in_runs(bounds, [&](std::size_t, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const PrintedLayer& l = part.layers[i];
+      if ((l.*loops).empty() || row[i] < 0 || row[i] >= g.nz) continue;
+      add_layer_cells(l, l.*loops, g, row[i], cells);
+    }
+  });
   return cells;
 }
 

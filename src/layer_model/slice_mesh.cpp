@@ -5,6 +5,8 @@
 #include <numeric>
 #include <unordered_map>
 
+#include "layer_threads.h"
+
 namespace rolypoly::layer_model {
 namespace {
 
@@ -119,18 +121,27 @@ std::vector<ClipperLib::Paths> slice_mesh(const mesh::TriangleMesh& m,
   std::sort(plane_order.begin(), plane_order.end(),
             [&](std::size_t a, std::size_t b) { return slice_z[a] < slice_z[b]; });
 
-  // A sweep upwards: the triangles whose z range holds the plane.
-  std::vector<std::uint32_t> active;
-  std::size_t next = 0;
-  for (std::size_t n = 0; n < plane_order.size(); ++n) {
-    const double z = slice_z[plane_order[n]];
-    while (next < by_bottom.size() && zmin[by_bottom[next]] < z)
-      active.push_back(by_bottom[next++]);
-    std::erase_if(active, [&](std::uint32_t t) { return zmax[t] < z; });
-    out[plane_order[n]] = close_cracks(chain_loops(plane_segments(m, active, z)));
-    if (n % 32 == 0)
-      report_progress(progress, "slicing layers", static_cast<double>(n) / plane_order.size());
-  }
+  // Sweeps upwards, one over each run of planes, on its own thread: the triangles whose z
+  // range holds the plane, in the order of their bottoms (as one sweep over all would have
+  // them, so each plane's loops come in the same order).
+  const std::size_t n_planes = plane_order.size();
+  const std::vector<std::size_t> bounds = run_bounds(n_planes, threads_for(n_planes, 32));
+  in_runs(bounds, [&](std::size_t run, std::size_t begin, std::size_t end) {
+    std::vector<std::uint32_t> active;
+    std::size_t next = 0;
+    for (std::size_t n = begin; n < end; ++n) {
+      const double z = slice_z[plane_order[n]];
+      while (next < by_bottom.size() && zmin[by_bottom[next]] < z)
+        active.push_back(by_bottom[next++]);
+      std::erase_if(active, [&](std::uint32_t t) { return zmax[t] < z; });
+      out[plane_order[n]] = close_cracks(chain_loops(plane_segments(m, active, z)));
+      // The callback is the caller's, not safe to call from several threads: the first run
+      // reports for all.
+      if (run == 0 && (n - begin) % 32 == 0)
+        report_progress(progress, "slicing layers",
+                        static_cast<double>(n - begin) / static_cast<double>(end - begin));
+    }
+  });
   report_progress(progress, "slicing layers", 1.0);
   return out;
 }
