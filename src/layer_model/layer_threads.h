@@ -34,4 +34,15 @@ void in_runs(const std::vector<std::size_t>& bounds, Run run) {
   for (std::thread& other : others) other.join();
 }
 
+// each(i) for every i in [first, n), in runs of at least `min_items` on the cores. `each`
+// must not throw.
+template <typename Each>
+void for_each_layer(std::size_t first, std::size_t n, std::size_t min_items, Each each) {
+  if (first >= n) return;
+  const std::vector<std::size_t> bounds = run_bounds(n - first, threads_for(n - first, min_items));
+  in_runs(bounds, [&](std::size_t, std::size_t begin, std::size_t end) {
+    for (std::size_t i = first + begin; i < first + end; ++i) each(i);
+  });
+}
+
 }  // namespace rolypoly::layer_model

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <numbers>
 
+#include "layer_threads.h"
+
 namespace rolypoly::layer_model {
 namespace {
 
@@ -65,7 +67,8 @@ std::vector<Paths> prusa_sparse(const std::vector<LayerShape>& layers,
                                 const print_model::PrintProfile& print) {
   const std::size_t n = layers.size();
   std::vector<Paths> top_grown(n), bottom_grown(n), internal(n);
-  for (std::size_t i = 0; i < n; ++i) {
+  // Each layer's results from the layers' inputs, on the cores.
+  for_each_layer(0, n, 16, [&](std::size_t i) {
     const double h = layers[i].height_mm;
     ExternalSurface top = external_surface(
         layers[i].outline, i + 1 < n ? &layers[i + 1].outline : nullptr, layers[i].fill, print, h);
@@ -74,11 +77,11 @@ std::vector<Paths> prusa_sparse(const std::vector<LayerShape>& layers,
     internal[i] = difference_of(layers[i].fill, united(top.solid, bottom.solid));
     top_grown[i] = std::move(top.grown);
     bottom_grown[i] = std::move(bottom.grown);
-  }
+  });
   std::vector<Paths> sparse(n);
   const int up = std::max(0, print.top_layers - 1), down = std::max(0, print.bottom_layers - 1);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (internal[i].empty()) continue;
+  for_each_layer(0, n, 16, [&](std::size_t i) {
+    if (internal[i].empty()) return;
     Paths holes = layers[i].fill, shell;
     for (int k = 1; k <= up && i + k < n; ++k) {
       holes = intersection_of(holes, layers[i + k].fill);
@@ -92,12 +95,12 @@ std::vector<Paths> prusa_sparse(const std::vector<LayerShape>& layers,
         united(intersection_of(union_of(shell), internal[i]), difference_of(internal[i], holes));
     if (shell.empty()) {
       sparse[i] = internal[i];
-      continue;
+      return;
     }
     const double s = 1.05 * line_spacing_mm(print.line_width_mm, layers[i].height_mm);
     shell = offset_of(offset_of(shell, -0.5 * s), 0.8 * s, true);
     sparse[i] = difference_of(internal[i], shell);
-  }
+  });
   return sparse;
 }
 
@@ -166,7 +169,7 @@ std::vector<ClipperLib::Paths> bridged_areas(const std::vector<LayerShape>& laye
   std::vector<Paths> bridged(layers.size());
   if (rules == ShellRules::kCuraEngine) return bridged;
   const double anchor = 1.5 * print.nozzle_mm;  // half of three bridge lines
-  for (std::size_t i = 1; i < layers.size(); ++i) {
+  for_each_layer(1, layers.size(), 16, [&](std::size_t i) {
     const Paths over_air = exposed_surface(layers[i].outline, &layers[i - 1].outline, print);
     Paths over_infill;
     if (i >= 2 && !sparse[i - 1].empty() && !sparse[i - 2].empty()) {
@@ -175,7 +178,7 @@ std::vector<ClipperLib::Paths> bridged_areas(const std::vector<LayerShape>& laye
       over_infill = offset_of(offset_of(over_infill, -anchor), anchor);
     }
     bridged[i] = united(over_air, over_infill);
-  }
+  });
   return bridged;
 }
 
