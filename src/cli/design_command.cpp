@@ -1,3 +1,5 @@
+#include <malloc.h>
+
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -451,6 +453,9 @@ int run_design(const DesignArgs& a) {
   const std::filesystem::path folder = output_folder(a);
 
   analysis::ToyAnalysis an = analyse(d, a, s, tessellation);
+  // The design's working memory, freed on the layer model's threads too, goes back to the
+  // system before the output files take theirs: the peak is the larger of the two, not the sum.
+  malloc_trim(0);
   analysis::Verdict verdict = analysis::toy_verdict(d.check, an, a.min_success_percent / 100.0);
   if (Status removed = record::remove_previous_design(folder); !removed) {
     term.error(removed.error());
