@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <thread>
 #include <unordered_map>
 
 namespace rolypoly::mesh {
@@ -200,7 +201,8 @@ using detail::mix;
 // false, before reporting anything, when the triangles are too unevenly sized for a grid.
 template <class Report>
 bool for_each_grid_candidate(const std::vector<TriangleBox>& boxes,
-                             const std::vector<Triangle>& triangles, Report&& report) {
+                             const std::vector<Triangle>& triangles, std::size_t runs,
+                             Report&& report) {
   constexpr std::int64_t kMaxCellsPerBox = 64;
   constexpr std::int64_t kAxisCells = std::int64_t{1} << 21;  // three fit in 64 bits
   const std::size_t n = boxes.size();
@@ -295,25 +297,40 @@ bool for_each_grid_candidate(const std::vector<TriangleBox>& boxes,
   }
   range = {};
 
-  for (std::size_t b = 0; b < buckets; ++b) {
-    const std::uint32_t end = begin[b + 1];
-    for (std::uint32_t i = begin[b]; i < end; ++i) {
-      const Entry& e = entries[i];
-      for (std::uint32_t j = i + 1; j < end; ++j) {
-        const Entry& f = entries[j];
-        // Bitwise, not short-circuit: one hard-to-predict branch instead of seven.
-        const bool apart = (f.cell != e.cell) | (e.lo[0] > f.hi[0]) | (f.lo[0] > e.hi[0]) |
-                           (e.lo[1] > f.hi[1]) | (f.lo[1] > e.hi[1]) | (e.lo[2] > f.hi[2]) |
-                           (f.lo[2] > e.hi[2]);
-        if (apart) continue;
-        // Only the cell holding the overlap's low corner reports the pair.
-        if (pack(cell(std::max(e.lo[0], f.lo[0]), 0), cell(std::max(e.lo[1], f.lo[1]), 1),
-                 cell(std::max(e.lo[2], f.lo[2]), 2)) != e.cell)
-          continue;
-        report(e.id, e.triangle, f.id, f.triangle);
+  // The buckets in `runs` runs of about as many entries, each on a thread of its own (the
+  // first on the caller's), reporting to report(run, ...).
+  std::vector<std::size_t> first_bucket{0};
+  for (std::size_t run = 1; run < runs; ++run) {
+    std::size_t b = first_bucket.back();
+    while (b < buckets && begin[b] < total * run / runs) ++b;
+    first_bucket.push_back(b);
+  }
+  first_bucket.push_back(buckets);
+  const auto test_buckets = [&](std::size_t run) {
+    for (std::size_t b = first_bucket[run]; b < first_bucket[run + 1]; ++b) {
+      const std::uint32_t end = begin[b + 1];
+      for (std::uint32_t i = begin[b]; i < end; ++i) {
+        const Entry& e = entries[i];
+        for (std::uint32_t j = i + 1; j < end; ++j) {
+          const Entry& f = entries[j];
+          // Bitwise, not short-circuit: one hard-to-predict branch instead of seven.
+          const bool apart = (f.cell != e.cell) | (e.lo[0] > f.hi[0]) | (f.lo[0] > e.hi[0]) |
+                             (e.lo[1] > f.hi[1]) | (f.lo[1] > e.hi[1]) | (e.lo[2] > f.hi[2]) |
+                             (f.lo[2] > e.hi[2]);
+          if (apart) continue;
+          // Only the cell holding the overlap's low corner reports the pair.
+          if (pack(cell(std::max(e.lo[0], f.lo[0]), 0), cell(std::max(e.lo[1], f.lo[1]), 1),
+                   cell(std::max(e.lo[2], f.lo[2]), 2)) != e.cell)
+            continue;
+          report(run, e.id, e.triangle, f.id, f.triangle);
+        }
       }
     }
-  }
+  };
+  std::vector<std::thread> others;
+  for (std::size_t run = 1; run < runs; ++run) others.emplace_back(test_buckets, run);
+  test_buckets(0);
+  for (std::thread& t : others) t.join();
   return true;
 }
 
@@ -323,12 +340,41 @@ bool are_collinear(const Vec3& p, const Vec3& q, const Vec3& r) {
   return CGAL::collinear(to_point(p), to_point(q), to_point(r));
 }
 
+namespace {
+
+// The pairs found on one thread: their count, the smallest kKeptPairs, and the count of each
+// pair of parts. Merged, they are what one thread finding every pair would have.
+struct Found {
+  std::size_t pairs = 0;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> kept;
+  std::unordered_map<std::uint64_t, std::size_t> by_parts;
+
+  void keep(const std::pair<std::uint32_t, std::uint32_t>& pair) {
+    if (kept.size() == SelfIntersections::kKeptPairs && !(pair < kept.back())) return;
+    kept.insert(std::upper_bound(kept.begin(), kept.end(), pair), pair);
+    if (kept.size() > SelfIntersections::kKeptPairs) kept.pop_back();
+  }
+  void record(std::uint32_t a, std::uint32_t b, const std::vector<std::uint32_t>* part_of) {
+    ++pairs;
+    if (part_of) {
+      const std::uint32_t pa = (*part_of)[a], pb = (*part_of)[b];
+      ++by_parts[std::uint64_t{std::min(pa, pb)} << 32 | std::max(pa, pb)];
+    }
+    keep({std::min(a, b), std::max(a, b)});
+  }
+  void merge(const Found& other) {
+    pairs += other.pairs;
+    for (const auto& pair : other.kept) keep(pair);
+    for (const auto& [key, count] : other.by_parts) by_parts[key] += count;
+  }
+};
+
+}  // namespace
+
 SelfIntersections find_self_intersections(const std::vector<Vec3>& vertices,
                                           const std::vector<Triangle>& triangles,
                                           CandidateSearch search,
                                           const std::vector<std::uint32_t>* part_of) {
-  SelfIntersections out;
-  std::unordered_map<std::uint64_t, std::size_t> by_parts;
   std::vector<Point> points;
   points.reserve(vertices.size());
   for (const Vec3& v : vertices) points.push_back(to_point(v));
@@ -341,33 +387,30 @@ SelfIntersections find_self_intersections(const std::vector<Vec3>& vertices,
 
   const std::vector<std::uint8_t> cleared = clear_stars(points, triangles);
   const PairTester tester(points, triangles, cleared);
-  auto& kept = out.first_pairs;
-  const auto record = [&](std::uint32_t a, std::uint32_t b) {
-    ++out.pairs;
-    if (part_of) {
-      const std::uint32_t pa = (*part_of)[a], pb = (*part_of)[b];
-      ++by_parts[std::uint64_t{std::min(pa, pb)} << 32 | std::max(pa, pb)];
-    }
-    const std::pair<std::uint32_t, std::uint32_t> pair(std::min(a, b), std::max(a, b));
-    if (kept.size() == SelfIntersections::kKeptPairs && !(pair < kept.back())) return;
-    kept.insert(std::upper_bound(kept.begin(), kept.end(), pair), pair);
-    if (kept.size() > SelfIntersections::kKeptPairs) kept.pop_back();
-  };
-  const auto test_pair = [&](std::uint32_t a, const Triangle& ta, std::uint32_t b,
+  // The grid's pair tests on the machine's cores, for meshes large enough to pay a thread.
+  const std::size_t runs =
+      triangles.size() < 50000 ? 1 : std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
+  std::vector<Found> found(runs);
+  const auto test_pair = [&](std::size_t run, std::uint32_t a, const Triangle& ta, std::uint32_t b,
                              const Triangle& tb) {
-    if (tester.intersect(ta, tb)) record(a, b);
+    if (tester.intersect(ta, tb)) found[run].record(a, b, part_of);
   };
-  if (search != CandidateSearch::kAuto || !for_each_grid_candidate(boxes, triangles, test_pair)) {
+  if (search != CandidateSearch::kAuto ||
+      !for_each_grid_candidate(boxes, triangles, runs, test_pair)) {
     // Closed boxes: triangles that only touch must still be tested. The cutoff (below which
     // the sweep scans instead of splitting) is CGAL's choice for meshes in PMP.
     CGAL::box_self_intersection_d<CGAL::Sequential_tag>(
         boxes.begin(), boxes.end(),
         [&](const TriangleBox& x, const TriangleBox& y) {
-          if (tester.intersect(x.id(), y.id())) record(x.id(), y.id());
+          if (tester.intersect(x.id(), y.id())) found[0].record(x.id(), y.id(), part_of);
         },
         std::ptrdiff_t{2000});
   }
-  for (const auto& [key, count] : by_parts)
+  for (std::size_t run = 1; run < runs; ++run) found[0].merge(found[run]);
+  SelfIntersections out;
+  out.pairs = found[0].pairs;
+  out.first_pairs = std::move(found[0].kept);
+  for (const auto& [key, count] : found[0].by_parts)
     out.part_pairs.push_back({static_cast<std::uint32_t>(key >> 32),
                               static_cast<std::uint32_t>(key & 0xffffffffu), count});
   std::sort(out.part_pairs.begin(), out.part_pairs.end(), [](const PartPair& x, const PartPair& y) {

@@ -44,6 +44,25 @@ TEST(SelfIntersections, GridAndSweepFindTheSamePairsInARandomSoup) {
   }
 }
 
+TEST(SelfIntersections, GridOnSeveralThreadsFindsTheSweepsPairsAndParts) {
+  // Large enough for the grid's pair tests to run on every core.
+  TriangleMesh m = random_soup(60000, 0.05, 4);
+  std::vector<std::uint32_t> part_of(m.triangles.size());
+  for (std::size_t t = 0; t < part_of.size(); ++t) part_of[t] = static_cast<std::uint32_t>(t % 5);
+  const SelfIntersections grid =
+      find_self_intersections(m.vertices, m.triangles, CandidateSearch::kAuto, &part_of);
+  const SelfIntersections sweep =
+      find_self_intersections(m.vertices, m.triangles, CandidateSearch::kSweep, &part_of);
+  EXPECT_GT(sweep.pairs, 100u);
+  expect_same(grid, sweep);
+  ASSERT_EQ(grid.part_pairs.size(), sweep.part_pairs.size());
+  for (std::size_t i = 0; i < grid.part_pairs.size(); ++i) {
+    EXPECT_EQ(grid.part_pairs[i].a, sweep.part_pairs[i].a);
+    EXPECT_EQ(grid.part_pairs[i].b, sweep.part_pairs[i].b);
+    EXPECT_EQ(grid.part_pairs[i].pairs, sweep.part_pairs[i].pairs);
+  }
+}
+
 TEST(SelfIntersections, UnevenTrianglesGiveTheSameAnswerAsTheSweep) {
   // One triangle across the whole soup: too uneven for a grid, so the search falls back.
   TriangleMesh m = random_soup(2000, 0.2, 7);
