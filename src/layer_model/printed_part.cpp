@@ -76,7 +76,8 @@ PrintedPart print_part(const mesh::TriangleMesh& part, const print_model::PrintP
   const std::vector<ClipperLib::Paths> doubled = doubled_bands(shapes, print, rules);
   const std::vector<ClipperLib::Paths> bridged = bridged_areas(shapes, sparse, print, rules);
   report_progress(progress, "walls and skins", 1.0);
-  for (std::size_t i = 0; i < shapes.size(); ++i) {
+  // Each layer's own loops, on the cores.
+  for_each_layer(0, shapes.size(), 16, [&](std::size_t i) {
     out.layers[i].outline = to_loops(shapes[i].outline);
     out.layers[i].sparse = to_loops(sparse[i]);
     if (!sparse[i].empty())
@@ -85,7 +86,7 @@ PrintedPart print_part(const mesh::TriangleMesh& part, const print_model::PrintP
     out.layers[i].doubled = to_loops(doubled[i]);
     out.layers[i].bridged = to_loops(bridged[i]);
     out.layers[i].bridge_excess_mm = bridge_excess_mm(print, shapes[i].height_mm);
-  }
+  });
   return out;
 }
 
