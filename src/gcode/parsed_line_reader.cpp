@@ -39,6 +39,17 @@ struct PackedLine {
   bool whole = false;
 };
 
+// The command's fields a packed line keeps, one way (parsing) or the other (unpacking).
+template <typename From, typename To>
+void copy_command_fields(const From& from, To& to) {
+  to.kind = from.kind;
+  to.letter = from.letter;
+  to.number = from.number;
+  to.subcode = from.subcode;
+  to.present = from.present;
+  to.numeric = from.numeric;
+}
+
 struct Batch {
   std::unique_ptr<char[]> block;  // not zeroed: every byte is written before it is read
   std::size_t block_bytes = 0;
@@ -71,12 +82,7 @@ struct Batch {
         whole.push_back(g);
         continue;
       }
-      p.kind = g.kind;
-      p.letter = g.letter;
-      p.number = g.number;
-      p.subcode = g.subcode;
-      p.present = g.present;
-      p.numeric = g.numeric;
+      copy_command_fields(g, p);
       p.values = static_cast<std::uint32_t>(values.size());
       for (std::uint32_t bits = g.numeric; bits != 0; bits &= bits - 1)
         values.push_back(g.values[static_cast<std::size_t>(std::countr_zero(bits))]);
@@ -101,12 +107,7 @@ struct Batch {
       scratch.error_column = 0;
       rare_set = false;
     }
-    scratch.kind = p.kind;
-    scratch.letter = p.letter;
-    scratch.number = p.number;
-    scratch.subcode = p.subcode;
-    scratch.present = p.present;
-    scratch.numeric = p.numeric;
+    copy_command_fields(p, scratch);
     const double* v = values.data() + p.values;
     for (std::uint32_t bits = p.numeric; bits != 0; bits &= bits - 1)
       scratch.values[static_cast<std::size_t>(std::countr_zero(bits))] = *v++;
