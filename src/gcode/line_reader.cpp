@@ -138,7 +138,7 @@ Status run(Source& source, std::uint64_t total_bytes, const std::string& name,
       if (begin > 0) {
         char* next = blocks->next_block(base, size);
         if (next == nullptr) return make_error(ErrorCode::kCancelled, "stopped");
-        if (end > begin) std::memcpy(next, base + begin, end - begin);
+        if (end > begin) std::memmove(next, base + begin, end - begin);  // next may be this block
         base = next;
         end -= begin;
         begin = 0;
